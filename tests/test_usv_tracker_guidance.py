@@ -137,7 +137,7 @@ def test_no_track_means_drift():
 
 
 def test_standoff_hysteresis_and_aim_point():
-    prm = StandoffParams(radius_m=100.0)
+    prm = StandoffParams(radius_m=100.0, follow_ratio=0.8)
     logic = StandoffLogic(1, prm)
     std, track = np.array([2.0]), np.array([True])
     seq = [(50.0, False), (99.0, False), (101.0, True), (70.0, True), (59.0, False), (90.0, False)]
@@ -169,4 +169,4 @@ def test_bad_tracker_settings_are_named():
     with pytest.raises(ValueError, match='transient_m'):
         CbParams(transient_m=0.0)
     with pytest.raises(ValueError, match='idle_ratio'):
-        StandoffParams(idle_ratio=0.9)
+        StandoffParams(idle_ratio=0.97)

@@ -10,8 +10,9 @@ a saw-tooth along a straight line. Glider start (0, 0, heading 0); ocean current
 towards east (beta_c = pi/2); Otter start case 1 (0, -30 m, 0), case 2 (-100, -35 m, -pi/2);
 CB guidance U_a = 0.5 m/s, Lambda = 10 m, LOS lambda = 5 m. For each case three trackers run on
 the same glider: intercept with the thesis' LOS decomposition, intercept with the direct
-decomposition, and stand-off (radius 150 m). The USV knows the glider only through its
-acoustic fixes. The glider is glider_sim's GliderBatch; the USV side is usv_tracker's UsvChain
+decomposition, and stand-off (radius 150 m); ``--standoff-radii`` adds stand-off runs with other
+radii (the energy / fix-quality trade-off, ``standoff_tradeoff`` in results.json and
+``standoff_tradeoff.png``). The USV knows the glider only through its acoustic fixes. The glider is glider_sim's GliderBatch; the USV side is usv_tracker's UsvChain
 (the cores and schedule of the six USV nodes, tested equal to the node graph).
 
 Writes ``results.json`` (settings, per-run figures, the issue's targets met or not) and PNG
@@ -33,6 +34,7 @@ from glider_sim.currents import ConstantCurrent
 from glider_sim.plant import GliderBatch
 from glider_sim.seawing import SeawingParams
 from usv_tracker.cb_tracker import TrackerParams
+from usv_tracker.standoff import StandoffParams
 from usv_tracker.tracking_metrics import energy_j, estimator_error, range_statistics, share_in_range
 from usv_tracker.usv_chain import ChainParams, UsvChain
 
@@ -70,9 +72,19 @@ class GliderProgram:
                          np.where(self.diving, PUMP_KG, -PUMP_KG)], axis=1)
 
 
-def simulate(duration_s: float, seed: int) -> dict:
-    """Run both cases and all trackers; returns the 1 Hz logs and the 10 Hz energies."""
-    case_names, mode_names = list(CASES), list(MODES)
+def standoff_modes(radii_m) -> dict[str, TrackerParams]:
+    """Extra stand-off trackers 'standoff_<R>m' with radius R (m), the other settings default."""
+    base = MODES['standoff']
+    return {f'standoff_{r:g}m': TrackerParams(mode='standoff', decomposition=base.decomposition,
+                                              standoff=StandoffParams(radius_m=float(r)))
+            for r in radii_m}
+
+
+def simulate(duration_s: float, seed: int, extra_modes: dict | None = None) -> dict:
+    """Run both cases and all trackers (MODES and ``extra_modes``); returns the 1 Hz logs and
+    the 10 Hz energies."""
+    modes = {**MODES, **(extra_modes or {})}
+    case_names, mode_names = list(CASES), list(modes)
     runs = [(c, m) for c in case_names for m in mode_names]
     glider_of_run = np.array([case_names.index(c) for c, _ in runs])
     current = ConstantCurrent(CURRENT_SPEED_MPS, CURRENT_DIRECTION_DEG)
@@ -81,7 +93,7 @@ def simulate(duration_s: float, seed: int) -> dict:
     start = np.array([CASES[c]['usv_start'] for c, _ in runs])
     params = ChainParams()
     chain = UsvChain(params, start[:, 0], start[:, 1], start[:, 2], seed=seed, current=current,
-                     trackers=[MODES[m] for _, m in runs])
+                     trackers=[modes[m] for _, m in runs])
     tick_ns = chain.tick_ns
     steps = int(round(duration_s / params.tick_s))
     log: dict[str, list] = {k: [] for k in ('t', 'glider', 'usv', 'heading', 'estimate', 'tracking',
@@ -111,6 +123,7 @@ def simulate(duration_s: float, seed: int) -> dict:
             log['energy'].append(energy.copy())
     out = {k: np.array(v) for k, v in log.items()}
     out['runs'] = runs
+    out['modes'] = modes
     out['params'] = params
     return out
 
@@ -125,7 +138,7 @@ def evaluate(log: dict) -> dict:
     slant = np.hypot(horizontal, depth_below_antenna)
     results: dict[str, dict] = {}
     for i, (case, mode) in enumerate(log['runs']):
-        tracker = MODES[mode]
+        tracker = log['modes'][mode]
         radius = INTERCEPT_RADIUS_M if tracker.mode == 'intercept' else tracker.standoff.radius_m
         stats = range_statistics(t, horizontal[:, i], radius)
         k = 0 if stats['convergence_s'] is None else int(np.searchsorted(t, stats['convergence_s']))
@@ -155,10 +168,28 @@ def evaluate(log: dict) -> dict:
         so['energy_saving_vs_intercept_los'] = saving
         targets.append({'target': f'{case}: stand-off uses >= 40 % less propeller energy than '
                                   'intercept', 'measured': saving, 'met': saving >= ENERGY_SAVING_TARGET})
-    return {'runs': results, 'targets': targets}
+    return {'runs': results, 'targets': targets, 'standoff_tradeoff': standoff_tradeoff(results)}
 
 
-def plot(log: dict, out: Path) -> list[str]:
+def standoff_tradeoff(results: dict) -> list[dict]:
+    """Per case and stand-off radius: energy saving against intercept (LOS), the estimate's
+    error (what the recorded trajectory is worth) and the largest slant range after convergence."""
+    rows = []
+    for name, r in results.items():
+        if r['mode'] != 'standoff':
+            continue
+        icpt = results[f"{r['case']}/intercept_los"]['propeller_energy_kj']
+        rows.append({'case': r['case'], 'radius_m': r['range_radius_m'],
+                     'energy_kj': r['propeller_energy_kj'],
+                     'energy_saving_vs_intercept_los': 1.0 - r['propeller_energy_kj'] / icpt,
+                     'estimator_error_rms_m': r['estimator_error_rms_m'],
+                     'estimator_error_p95_m': r['estimator_error_p95_m'],
+                     'max_slant_range_after_convergence_m': r['max_slant_range_after_convergence_m'],
+                     'share_in_acoustic_range': r['share_in_acoustic_range']})
+    return sorted(rows, key=lambda x: (x['case'], x['radius_m']))
+
+
+def plot(log: dict, out: Path, tradeoff: list[dict] | None = None) -> list[str]:
     """The PNGs of the experiment; returns their file names."""
     import matplotlib
     matplotlib.use('Agg')
@@ -170,7 +201,8 @@ def plot(log: dict, out: Path) -> list[str]:
     files = []
 
     def cols(case):
-        return [(i, m) for i, (c, m) in enumerate(runs) if c == case]
+        # the figures show the three trackers of the issue; the radius variants get their own
+        return [(i, m) for i, (c, m) in enumerate(runs) if c == case and m in colors]
 
     fig, axes = plt.subplots(1, 2, figsize=(13, 6))
     for ax, case in zip(axes, CASES):
@@ -256,7 +288,32 @@ def plot(log: dict, out: Path) -> list[str]:
     fig.savefig(out / 'control.png', dpi=110)
     files.append('control.png')
     plt.close(fig)
+    if tradeoff and len({r['radius_m'] for r in tradeoff}) > 1:
+        files.append(plot_tradeoff(tradeoff, out, plt))
     return files
+
+
+def plot_tradeoff(tradeoff: list[dict], out: Path, plt) -> str:
+    """standoff_tradeoff.png: energy saving and estimate error against the stand-off radius."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for case, style in zip(CASES, ('o-', 's-')):
+        rows = [r for r in tradeoff if r['case'] == case]
+        radius = [r['radius_m'] for r in rows]
+        axes[0].plot(radius, [100.0 * r['energy_saving_vs_intercept_los'] for r in rows], style,
+                     label=CASES[case]['title'])
+        axes[1].plot(radius, [r['estimator_error_rms_m'] for r in rows], style,
+                     label=CASES[case]['title'] + ' (RMS)')
+    axes[0].axhline(100.0 * ENERGY_SAVING_TARGET, color='k', ls='--', lw=0.8, label='target 40 %')
+    axes[0].set_ylabel('energy saving vs intercept (%)')
+    axes[1].set_ylabel('estimate error of the glider (m)')
+    for ax in axes:
+        ax.set_xlabel('stand-off radius (m)')
+        ax.grid(True)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / 'standoff_tradeoff.png', dpi=110)
+    plt.close(fig)
+    return 'standoff_tradeoff.png'
 
 
 def settings(duration_s: float, seed: int) -> dict:
@@ -281,22 +338,35 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--quick', action='store_true', help='600 s per case instead of 3600 s')
     ap.add_argument('--duration', type=float, default=None, help='sim time per case (s)')
     ap.add_argument('--seed', type=int, default=1)
+    ap.add_argument('--standoff-radii', default='',
+                    help='comma-separated extra stand-off radii (m) to fly beside the default, '
+                         'e.g. 100,200,250,270: the energy / fix-quality trade-off')
     args = ap.parse_args(argv)
+    try:
+        radii = [float(x) for x in args.standoff_radii.split(',') if x.strip()]
+        extra = standoff_modes(radii)
+    except ValueError as exc:
+        print(f'error: --standoff-radii {args.standoff_radii!r}: {exc}', file=sys.stderr)
+        return 2
     duration = args.duration if args.duration is not None else (600.0 if args.quick else 3600.0)
     if not duration > 0:
         print(f'error: --duration must be > 0, got {duration}', file=sys.stderr)
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
     wall = time.monotonic()
-    log = simulate(duration, args.seed)
+    log = simulate(duration, args.seed, extra)
     result = {'settings': settings(duration, args.seed), **evaluate(log)}
-    result['plots'] = plot(log, args.out)
+    result['plots'] = plot(log, args.out, result['standoff_tradeoff'])
     result['wall_time_s'] = round(time.monotonic() - wall, 1)
     (args.out / 'results.json').write_text(json.dumps(result, indent=2))
     for name, r in result['runs'].items():
         print(f"{name:32s} conv {r['range_convergence_s']} s  p50 {r['range_p50_m']}  "
               f"p95 {r['range_p95_m']}  max {r['range_max_m']}  E {r['propeller_energy_kj']:.1f} kJ  "
               f"est rms {r['estimator_error_rms_m']}")
+    for r in result['standoff_tradeoff']:
+        print(f"stand-off {r['case']:15s} R {r['radius_m']:5.0f} m  saving "
+              f"{100 * r['energy_saving_vs_intercept_los']:5.1f} %  estimate rms "
+              f"{r['estimator_error_rms_m']:.1f} m  max slant {r['max_slant_range_after_convergence_m']:.0f} m")
     for tgt in result['targets']:
         print(('MET     ' if tgt['met'] else 'NOT MET ') + f"{tgt['target']}: {tgt['measured']}")
     print(f'wrote {args.out / "results.json"} and {len(result["plots"])} plots')
