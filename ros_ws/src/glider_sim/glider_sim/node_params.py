@@ -6,35 +6,19 @@ parameter.
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Any
 
-from rcl_interfaces.msg import ParameterDescriptor
+from glider_msgs_py.param_values import DYNAMIC, declare_value
 
 from .currents import COMMON_KEYS, TYPE_KEYS, RNG_STREAM, current_from_config
 
-_ANY = ParameterDescriptor(dynamic_typing=True)
 CURRENT_PREFIX = 'current_'
 CURRENT_NOT_MODEL = ('current_rate_hz',)   # the output rate, not a key of the current model
 
 
 def declare(node, name: str, default: Any) -> Any:
     """Declare ``name`` and return its value as the type of ``default`` (int accepted as float)."""
-    value = node.declare_parameter(name, default, _ANY).value
-    where = f'{node.get_name()}: parameter {name!r}'
-    if isinstance(default, bool):
-        if not isinstance(value, bool):
-            raise ValueError(f'{where} must be true or false, got {value!r}')
-        return value
-    if isinstance(default, int):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ValueError(f'{where} must be an integer, got {value!r}')
-        return value
-    if isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f'{where} must be a finite number, got {value!r}')
-        return float(value)
-    return value
+    return declare_value(node, name, default)
 
 
 def declare_fields(node, instance, prefix: str):
@@ -83,7 +67,7 @@ def current_from_parameters(node, seed: int):
             raise ValueError(f'{node.get_name()}: unknown current parameter {name!r}; known: '
                              f'{sorted(known)}')
         if not node.has_parameter(name):
-            value = node.declare_parameter(name, value, _ANY).value
+            value = node.declare_parameter(name, value, DYNAMIC).value
             is_list = hasattr(value, '__len__') and not isinstance(value, str)
             cfg[name[len(CURRENT_PREFIX):]] = [float(v) for v in value] if is_list else value
     kind = str(cfg['type']).strip().lower()

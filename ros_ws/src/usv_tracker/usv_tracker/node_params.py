@@ -10,42 +10,9 @@ the parameter.
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Any
 
-from rcl_interfaces.msg import ParameterDescriptor
-
-_DYNAMIC = ParameterDescriptor(dynamic_typing=True)
-
-
-def declare_value(node, name: str, default: Any) -> Any:
-    """Declare ``name`` (any type accepted) and return its value coerced to ``default``'s type."""
-    value = node.declare_parameter(name, default, _DYNAMIC).value
-    return coerce(node.get_name(), name, value, default)
-
-
-def coerce(node_name: str, name: str, value: Any, default: Any) -> Any:
-    """``value`` as the type of ``default``, or ValueError naming the parameter."""
-    where = f'{node_name}: parameter {name!r}'
-    if isinstance(default, bool):
-        if not isinstance(value, bool):
-            raise ValueError(f'{where} must be true or false, got {value!r}')
-        return value
-    if isinstance(default, int):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ValueError(f'{where} must be an integer, got {value!r}')
-        return value
-    if isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f'{where} must be a number, got {value!r}')
-        if not math.isfinite(float(value)):
-            raise ValueError(f'{where} must be finite, got {value!r}')
-        return float(value)
-    if isinstance(default, str):
-        if not isinstance(value, str):
-            raise ValueError(f'{where} must be a string, got {value!r}')
-        return value
-    return value
+from glider_msgs_py.param_values import coerce, declare_value  # noqa: F401 (re-exported)
 
 
 def declare_dataclass(node, cls, prefix: str = '', names: dict[str, str] | None = None,
