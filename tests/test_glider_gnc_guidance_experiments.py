@@ -68,3 +68,11 @@ def test_current_sweep_quick(tmp_path):
         assert x['thesis_m'] > 20.0 and np.isfinite(x['mean_abs_cross_track_m'])
     table = (tmp_path / 'current_sweep' / 'results.md').read_text()
     assert '| ILOS | 90 |' in table and ' / 34.6' in table
+    for x in r['runs']:
+        # the glider is faster through the water than this 0.2 m/s current
+        assert 0.25 < x['speed_through_water_mps'] < 0.6
+        if x['below_target']:
+            assert x['why_above_target'] is None and x['excess_over_target_m'] == 0.0
+        else:
+            assert x['why_above_target'] and x['excess_over_target_m'] > 0.0
+            assert f"| {x['excess_over_target_m']:.1f} | {x['why_above_target']} |" in table

@@ -21,3 +21,41 @@ def test_worker_processes_reproduce_the_in_process_batches():
     # opposite cross currents push the gliders to opposite sides of their start offset
     assert pooled.rows[0]['mean_abs_cross_track_m'] != pooled.rows[1]['mean_abs_cross_track_m']
     assert pooled.cpu_s > 0.0 and pooled.wall_s > 0.0
+
+
+def _synthetic_log(states):
+    """Two gliders, 1 Hz, 100 s: glider 0 at 0.3 m/s north through a 0.1 m/s eastward current,
+    glider 1 held at its start against a 0.2 m/s current towards south (0.2 m/s through water);
+    y_e = 20 m for 70 s, then 1 m."""
+    from glider_gnc.mission_sim.log import SERIES, MissionLog
+    t = np.arange(101.0)
+    series = {k: np.zeros((t.size, 2)) for k in SERIES}
+    series['north'][:, 0] = 0.3 * t
+    series['east'][:, 0] = 0.1 * t
+    series['current_east'][:, 0] = 0.1
+    series['current_north'][:, 1] = -0.2
+    series['depth'][:] = 20.0
+    series['cross_true'][:] = np.where(t < 70.0, 20.0, 1.0)[:, None]
+    series['state'][:] = states
+    return MissionLog(t, series)
+
+
+def test_speed_through_water_removes_the_current():
+    from glider_gnc.mission_sim.sweep import speed_through_water
+    from glider_gnc.guidance.mission import MissionState
+    log = _synthetic_log(int(MissionState.DIVING))
+    np.testing.assert_allclose(speed_through_water(log), [0.3, 0.2], atol=1e-12)
+
+
+def test_approach_contribution_is_the_part_of_the_mean_before_convergence():
+    from glider_gnc.guidance.mission import MissionState
+    from glider_gnc.mission_sim.sweep import run_rows
+    states = np.full((101, 2), int(MissionState.DIVING))
+    states[65] = int(MissionState.REINIT)         # the first fix; back within 10 m at t = 70 s
+    rows = run_rows(_synthetic_log(states), [{'run': 0}, {'run': 1}])
+    for r in rows:
+        assert r['converged_from_s'] == 70.0
+        # 70 samples of 20 m among 101: 1400/101 m of the mean; the other 31 at 1 m
+        assert r['approach_contribution_m'] == pytest.approx(1400.0 / 101.0)
+        assert r['mean_abs_cross_track_m'] == pytest.approx((1400.0 + 31.0) / 101.0)
+        assert r['mean_abs_cross_track_converged_m'] == pytest.approx(1.0)

@@ -4,6 +4,7 @@
     scripts/experiments/current_sweep/run.py --out runs/experiments/current_sweep
     scripts/experiments/current_sweep/run.py --out /tmp/sweep --quick          # for tests
     scripts/experiments/current_sweep/run.py --graph --runs 0,9 --out runs/sweep_graph
+    scripts/experiments/current_sweep/run.py --truth-bound --out runs/sweep   # + true-feedback runs
 
 The straight path of case 2, 2 km long as in the paper ((0, 0) -> (2000, 0) m from (0, 100 m)
 heading 0), in a constant
@@ -21,7 +22,11 @@ within 10 m of the path after the first GPS re-initialisation, i.e. without the 
 the 100 m start offset and the first dive with the current still unknown). ``--graph`` flies the selected runs one after the other
 through the ROS node graph (scripts/run_mission.py, recorded) and evaluates the bags with
 glider_msgs_py.analysis (true cross-track until the mission is done).
-Writes results.json, results.md (the table) and polar plots into --out.
+Runs at or above the target are listed in results.md with their excess and why (from their own
+figures: speed through the water against the cross current, the share of the mean gathered
+before convergence, the mean once converged; with ``--truth-bound`` also what the same run gives
+with the true position fed to the guidance, which no navigation can beat).
+Writes results.json, results.md (the tables) and polar plots into --out.
 """
 from __future__ import annotations
 
@@ -64,6 +69,9 @@ def parse_args(argv):
     ap.add_argument('--pump-kg', type=float, default=0.3,
                     help='net buoyancy of the dives/climbs (kg; thesis 0.3, the pump allows 0.5)')
     ap.add_argument('--pitch-deg', type=float, default=25.0, help='glide pitch magnitude (deg)')
+    ap.add_argument('--truth-bound', action='store_true',
+                    help='also fly every run with the true position fed to the guidance: the '
+                         'error no navigation can beat (approach, turning, crabbing), per run')
     ap.add_argument('--graph', action='store_true', help='fly through the ROS node graph instead')
     ap.add_argument('--runs', default='', help='with --graph: comma-separated run indices')
     ap.add_argument('--domain-id', type=int, default=None,
@@ -137,6 +145,53 @@ def run_graph(runs, args, mission, duration):
     return out
 
 
+def miss_reason(r: dict) -> str:
+    """Why a run's mean |y_e| is above the target, from its own figures (one line)."""
+    v_w = r['speed_through_water_mps']
+    cross = abs(r['cross_current_mps'])
+    along = r['speed_mps'] * math.cos(math.radians(r['direction_deg']))
+    if v_w is None:
+        return 'the glider never dived within the run'
+    if cross >= v_w:
+        return (f'cross current {cross:.2f} m/s >= the glider\'s {v_w:.2f} m/s through the water: '
+                'no heading holds the path')
+    parts = []
+    if r['converged_from_s'] is None:
+        parts.append('never within 10 m of the path after the first GPS fix: the whole mean is '
+                     'the approach from the 100 m start offset')
+    if r['approach_contribution_m'] is not None:
+        parts.append(f"approach from the 100 m start offset and first dive with the current "
+                     f"unknown: {r['approach_contribution_m']:.1f} m of the mean")
+    if r.get('mean_abs_cross_track_converged_m') is not None:
+        parts.append(f"once converged {r['mean_abs_cross_track_converged_m']:.1f} m "
+                     f"(DR error at the fixes {r['dr_error_at_fixes_mean_m'] or 0.0:.0f} m mean)")
+    if along < -0.5 * v_w:
+        parts.append(f'head current {-along:.2f} m/s: slow over ground, long dives per metre')
+    if cross > 0.5 * v_w:
+        parts.append(f'cross current {cross:.2f} m/s: crabbing at a large angle')
+    bound = r.get('truth_feedback_mean_abs_cross_track_m')
+    if bound is not None:
+        parts.append(f'with the true position fed back the same run gives {bound:.1f} m'
+                     + (' (above the target: no navigation reaches it)' if bound >= TARGET_M else ''))
+    return '; '.join(parts)
+
+
+def misses_markdown(rows) -> str:
+    """The runs at or above the target: by how much and why (and the true-feedback bound)."""
+    bound = any('truth_feedback_mean_abs_cross_track_m' in r for r in rows)
+    extra = ' true position fed back (m) |' if bound else ''
+    lines = ['| law | V_c (m/s) | beta_c (deg) | mean \\|y_e\\| (m) | over target (m) |' + extra
+             + ' why |', '|---|---|---|---|---|' + ('---|' if bound else '') + '---|']
+    for r in rows:
+        if r['below_target']:
+            continue
+        cell = (f" {r['truth_feedback_mean_abs_cross_track_m']:.1f} |" if bound else '')
+        lines.append(f"| {r['law'].upper()} | {r['speed_mps']:g} | {r['direction_deg']:g} | "
+                     f"{r['mean_abs_cross_track_m']:.1f} | {r['excess_over_target_m']:.1f} |{cell} "
+                     f"{r['why_above_target']} |")
+    return '\n'.join(lines) + '\n'
+
+
 def table_markdown(rows, key: str = 'mean_abs_cross_track_m', thesis: bool = True) -> str:
     """Markdown table of ``key`` (m) per law, direction and speed (with the thesis value)."""
     head = ' ours / thesis (m)' if thesis else ' (m)'
@@ -173,12 +228,21 @@ def main(argv: list[str] | None = None) -> int:
     else:
         res = run_sweep(runs, settings(args), mission, duration, workers=args.workers)
         rows, t, cross, cpu = res.rows, res.t, res.cross_true, res.cpu_s
+        if args.truth_bound:
+            bound = run_sweep(runs, replace(settings(args), navigation='truth'), mission, duration,
+                              workers=args.workers)
+            cpu += bound.cpu_s
+            for r, b in zip(rows, bound.rows):
+                r['truth_feedback_mean_abs_cross_track_m'] = b['mean_abs_cross_track_m']
     wall = time.monotonic() - t0
     for r in rows:
         r['thesis_m'] = thesis_value(r['law'], r['speed_mps'], r['direction_deg'])
         r['cross_current_mps'] = cross_current(r['speed_mps'], r['direction_deg'])
         r['below_target'] = (r['mean_abs_cross_track_m'] is not None
                              and r['mean_abs_cross_track_m'] < TARGET_M)
+        if not args.graph:
+            r['excess_over_target_m'] = max(0.0, r['mean_abs_cross_track_m'] - TARGET_M)
+            r['why_above_target'] = None if r['below_target'] else miss_reason(r)
     worst = max(rows, key=lambda r: r['mean_abs_cross_track_m'] or math.inf)
     figures = []
     index = {(r['law'], r['speed_mps'], r['direction_deg']): r for r in rows}
@@ -223,6 +287,9 @@ def main(argv: list[str] | None = None) -> int:
         md += ('\nMean |y_e| once converged (from the first time within 10 m of the path after '
                'the first GPS fix; - = never):\n\n'
                + table_markdown(rows, 'mean_abs_cross_track_converged_m', thesis=False))
+    if not args.graph and not all(r['below_target'] for r in rows):
+        md += (f'\nRuns at or above the {TARGET_M:g} m target of issue 5, by how much and why '
+               '(from each run\'s own figures):\n\n' + misses_markdown(rows))
     (args.out / 'results.md').write_text(md)
     results = {
         'experiment': 'current_sweep', 'quick': args.quick, 'graph': args.graph, 'seed': args.seed,
@@ -232,7 +299,7 @@ def main(argv: list[str] | None = None) -> int:
                      'first_dive_max_s': mission.first_dive_max_s,
                      'max_submerged_s': mission.max_submerged_s, 'sensor_noise': True,
                      'pump_kg': args.pump_kg, 'pitch_deg': args.pitch_deg,
-                     'workers': args.workers,
+                     'workers': args.workers, 'truth_bound': args.truth_bound,
                      'time_limit_s': duration,
                      'metric': 'mean |y_e| of the true position from the start to the mission end'},
         'target_m': TARGET_M, 'all_below_target': all(r['below_target'] for r in rows),

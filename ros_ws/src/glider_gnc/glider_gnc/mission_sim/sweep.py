@@ -77,17 +77,40 @@ def converged_from(log: MissionLog, i: int, band_m: float = CONVERGED_BAND_M) ->
     return float(log.t[after[0]]) if after.size else None
 
 
+def speed_through_water(log: MissionLog) -> np.ndarray:
+    """(N,) mean horizontal speed (m/s) through the water while submerged: the recorded ground
+    velocity less the true current (nan for a glider that never dived)."""
+    dt = np.diff(log.t)[:, None]
+    vn = np.diff(log.north, axis=0) / dt - 0.5 * (log.current_north[1:] + log.current_north[:-1])
+    ve = np.diff(log.east, axis=0) / dt - 0.5 * (log.current_east[1:] + log.current_east[:-1])
+    sub = log.submerged()[1:] & log.submerged()[:-1] & (log.depth[1:] > 1.0)
+    speed = np.hypot(vn, ve)
+    count = sub.sum(axis=0)
+    return np.where(count > 0, np.where(sub, speed, 0.0).sum(axis=0) / np.maximum(count, 1),
+                    np.nan)
+
+
 def run_rows(log: MissionLog, runs: Sequence[Mapping]) -> list[dict]:
     """Per run: mean/max |y_e| of the true position while following (thesis y_bar, paper eq.
-    20), the mean once converged, finished, mission time, surfacings, DR error at the fixes."""
+    20), the part of that mean gathered before convergence (the approach from the start offset
+    and the first dive with the current unknown), the mean once converged, finished, mission
+    time, surfacings, DR error at the fixes, the mean speed through the water (None: never
+    dived)."""
     following = log.state != int(MissionState.DONE)
+    water_speed = speed_through_water(log)
     out = []
     for i, r in enumerate(runs):
         m = following[:, i]
         fixes = [f['error_m'] for f in log.fixes if f['glider'] == i]
         t_conv = converged_from(log, i)
         late = m & (log.t >= t_conv) if t_conv is not None else np.zeros_like(m)
+        early = m & ~late
+        approach = (float(np.abs(log.cross_true[early, i]).sum() / max(int(m.sum()), 1))
+                    if t_conv is not None else None)
         out.append({**r, 'mean_abs_cross_track_m': float(mean_abs(log.cross_true[:, i], m)),
+                    'approach_contribution_m': approach,
+                    'speed_through_water_mps': (float(water_speed[i]) if np.isfinite(water_speed[i])
+                                                else None),
                     'max_abs_cross_track_m': float(np.max(np.abs(log.cross_true[m, i]),
                                                           initial=0.0)),
                     'converged_from_s': t_conv,
