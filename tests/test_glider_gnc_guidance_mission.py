@@ -195,3 +195,33 @@ def test_dive_limits_grow_from_the_first_dive_to_the_maximum():
     np.testing.assert_allclose(free.dive_limit_s(), [150.0, 0.0])
     with pytest.raises(ValueError, match='dive_growth'):
         MissionParams(dive_growth=0.5)
+
+
+def test_an_autopilot_abort_ends_the_mission_for_good():
+    m = Mission(MissionParams(acceptance_radius_m=10.0, fix_settle_s=0.0), WPS, n=2)
+    m.update(0.0, np.array([[10.0, 0.0], [10.0, 0.0]]), np.array([30.0, 30.0]),
+             np.array([False, False]))
+    ev = m.abort(5.0, np.array([False, True]), 'autopilot aborted to the surface: no usable imu')
+    assert [(e.vehicle, e.from_state, e.to_state, e.target) for e in ev] == [(1, S.DIVING, S.ABORTED, 1)]
+    assert list(m.surface_requested()) == [False, True]
+    assert m.abort(6.0, np.array([False, True]), 'again') == []      # latched once
+    # reaching the waypoint, surfacing with a fix, a new path: glider 0 goes on, 1 stays
+    ev = m.update(7.0, np.array([[98.0, 0.0], [98.0, 0.0]]), np.array([0.0, 0.0]),
+                  np.array([True, True]))
+    assert {e.vehicle for e in ev} == {0} and m.state[1] == S.ABORTED
+    m.set_waypoints(WPS[::-1].copy())
+    for t in range(8, 30):
+        assert all(e.vehicle == 0 for e in m.update(float(t), np.array([[0.0, 0.0], [0.0, 0.0]]),
+                                                    np.array([0.0, 0.0]), np.array([True, True])))
+    assert m.state[1] == S.ABORTED and m.surface_requested()[1] and m.state[0] != S.ABORTED
+
+
+def test_waypoint_guidance_asks_an_aborted_glider_for_the_surface_and_freezes_the_integral():
+    g = WaypointGuidance(LosParams(law='ilos', lookahead_m=10.0, ki=0.1), MissionParams(), WPS)
+    g.step(0.0, np.array([[10.0, 5.0]]), np.array([30.0]), np.array([False]))
+    (tr,) = g.abort(1.0, np.array([True]), 'autopilot aborted to the surface: no usable depth')
+    assert tr.to_state == S.ABORTED
+    sigma = g.los.sigma.copy()
+    out = g.step(2.0, np.array([[12.0, 5.0]]), np.array([30.0]), np.array([False]))
+    assert out.surface[0] and out.state[0] == S.ABORTED and out.transitions == []
+    np.testing.assert_array_equal(g.los.sigma, sigma)

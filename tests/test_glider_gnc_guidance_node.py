@@ -8,7 +8,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import Path
 from sensor_msgs.msg import JointState
@@ -34,14 +34,18 @@ def scripted(t):
 
 
 class ScriptedNavigation(LockstepNode):
-    """Stands in for the sensors and the navigation: publishes the script, and at t = 40 s a
-    new path, then at t = 41 s a NaN estimate."""
+    """Stands in for the sensors, the navigation and the autopilot: publishes the script, and
+    at t = 40 s a new path, then at t = 41 s a NaN estimate; the autopilot status says
+    "aborted" from ``abort_at_s`` on (None: never)."""
+
+    abort_at_s = None
 
     def __init__(self, **kw):
         super().__init__(topics.DEAD_RECKONING, **kw)
         self.add_output('glider_nav_odom', rate_hz=2.0)
         self.add_output('glider_gps', rate_hz=1.0)
-        self.add_step(2.0, self.step, [], ['glider_nav_odom', 'glider_gps'])
+        self.add_output('glider_autopilot_status', rate_hz=2.0)
+        self.add_step(2.0, self.step, [], ['glider_nav_odom', 'glider_gps', 'glider_autopilot_status'])
         spec = topics.TOPICS['glider_set_path']
         self.set_path_pub = self.create_publisher(Path, spec.name, qos.profile(spec.qos))
 
@@ -58,10 +62,16 @@ class ScriptedNavigation(LockstepNode):
                 p.pose.position.x, p.pose.position.y = east, north
                 path.poses.append(p)
             self.set_path_pub.publish(path)
-        out = {'glider_nav_odom': convert.odometry_msg((n, e, d), (0, 0, 0), (0, 0, 0), (0, 0, 0))}
+        aborted = self.abort_at_s is not None and t >= self.abort_at_s
+        out = {'glider_nav_odom': convert.odometry_msg((n, e, d), (0, 0, 0), (0, 0, 0), (0, 0, 0)),
+               'glider_autopilot_status': _status_msg(aborted)}
         if t_ns % NS_PER_S == 0:
             out['glider_gps'] = convert.navsatfix_msg((n, e, 0.0) if fix else None, DATUM, 3.0)
         return out
+
+
+def _status_msg(aborted):
+    return convert.joint_state_msg('glider_autopilot_status', position=[float(aborted)])
 
 
 class Listener(Node):
@@ -76,14 +86,16 @@ class Listener(Node):
             self.create_subscription(cls, spec.name, store.append, qos.profile(spec.qos))
 
 
-def run_graph(context, duration_s, params):
+def run_graph(context, duration_s, params, abort_at_s=None):
     kw = {'context': context}
     tick = [Parameter('lockstep_tick_s', value=TICK)]
     clock = ClockOwner(parameter_overrides=[
         Parameter('duration_s', value=duration_s), Parameter('step_s', value=TICK),
         Parameter('expected_nodes', value=[topics.GUIDANCE, topics.DEAD_RECKONING])], **kw)
     guidance = GuidanceNode(parameter_overrides=tick + params, **kw)
-    nodes = [ScriptedNavigation(parameter_overrides=tick, **kw), guidance, Listener(**kw), clock]
+    scripted = ScriptedNavigation(parameter_overrides=tick, **kw)
+    scripted.abort_at_s = abort_at_s
+    nodes = [scripted, guidance, Listener(**kw), clock]
     ex = EventsExecutor(context=context)
     for n in nodes:
         ex.add_node(n)
@@ -186,3 +198,38 @@ def test_single_waypoint_path_starts_at_the_first_estimate_and_bad_parameters_ar
                        ([Parameter('depth_min_m', value=80.0)], 'depth_min_m')):
         with pytest.raises(ValueError, match=match):
             GuidanceNode(context=ros_context, parameter_overrides=bad)
+
+
+@pytest.mark.slow
+def test_the_autopilots_abort_ends_the_mission_one_status_later(ros_context):
+    params = [Parameter('waypoints_north_m', value=[0.0, 500.0]),
+              Parameter('waypoints_east_m', value=[0.0, 0.0])]
+    _, ls = run_graph(ros_context, 20.0, params, abort_at_s=12.5)
+    ref = {stamp_ns(m) / NS_PER_S: convert.joint_state_values(m, 'glider_reference')
+           for m in ls.refs}
+    assert ref[12.0][4] == 0.0                       # the 12.5 s status is read at 13 s (delayed)
+    assert all(ref[t][4] == 1.0 for t in range(13, 21))
+    events = [(st.level, st.message) for a in ls.diags for st in a.status
+              if st.name == topics.GUIDANCE
+              and any(kv.key == 'to' and kv.value == 'ABORTED' for kv in st.values)]
+    assert events == [(DiagnosticStatus.ERROR, 'DIVING -> ABORTED: autopilot aborted to the '
+                       'surface (the reason is in its /diagnostics)')]
+
+
+def test_an_aborted_status_is_read_and_a_malformed_one_counted(ros_context):
+    node = GuidanceNode(context=ros_context, parameter_overrides=[
+        Parameter('waypoints_north_m', value=[0.0, 500.0]), Parameter('waypoints_east_m', value=[0.0, 0.0]),
+        Parameter('start_with_fix', value=False)])
+    try:
+        nav = {'glider_nav_odom': _nav(10.0, 2.0, 30.0), 'glider_gps': convert.navsatfix_msg(None, DATUM)}
+        bad = JointState(name=['something'], position=[1.0])
+        for k, status in enumerate((None, _status_msg(False), bad)):
+            ref = convert.joint_state_values(node.step(k * NS_PER_S, {
+                **nav, 'glider_autopilot_status': status})['glider_reference'], 'glider_reference')
+            assert ref[4] == 0.0 and node.diagnostic_values()['state'] == 'DIVING'
+        assert node.counters['rejected.glider_autopilot_status'] == 1
+        ref = convert.joint_state_values(node.step(3 * NS_PER_S, {
+            **nav, 'glider_autopilot_status': _status_msg(True)})['glider_reference'], 'glider_reference')
+        assert ref[4] == 1.0 and node.diagnostic_values()['state'] == 'ABORTED'
+    finally:
+        node.destroy_node()

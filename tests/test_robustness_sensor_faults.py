@@ -74,6 +74,10 @@ def test_imu_gap_beyond_the_rule_aborts_to_the_surface(abort):
     assert fig['final_depth_m'] < 1.0 and fig['max_depth_m'] <= case.DEPTH_LIMIT_M
     assert run.nodes['autopilot'].aborted is not None
     assert all(r.passed for r in case.abort_rows(fig))
+    # the guidance reads the autopilot's status of 179.5 s at its next tick and ends the mission
+    (t_end, level_end, message_end), = [e for e in fig['guidance_transitions'] if '-> ABORTED' in e[2]]
+    assert level_end == 2 and t_end == 180.0 and 'autopilot aborted' in message_end
+    assert fig['guidance_transitions'][-1][2] == message_end       # nothing after it
 
 
 def test_input_buffers_stay_bounded(coast):

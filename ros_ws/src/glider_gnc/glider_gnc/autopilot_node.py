@@ -4,8 +4,9 @@ Reads, all same-tick: the guidance references (``glider_reference``: ENU yaw, gl
 magnitude, depth band, surface request), the AHRS attitude and gyro rates (``glider_imu``), the
 depth transducer (``glider_pressure``) and the measured actuator positions
 (``glider_actuator_state``). Publishes the actuator setpoints (``glider_actuator_command``:
-r_x, gamma, m_b) at ``rate_hz`` (default 2 Hz) and its state on ``/diagnostics`` (VBS phase,
-errors, saturation; at once on every phase change, and every ``diagnostics_period_s``).
+r_x, gamma, m_b) and whether it has aborted (``glider_autopilot_status``, for the guidance) at
+``rate_hz`` (default 2 Hz), and its state on ``/diagnostics`` (VBS phase, errors, saturation;
+at once on every phase change, and every ``diagnostics_period_s``).
 
 Parameters: see ``glider_gnc.control.params_io`` (``--ros-args --params-file
 config/autopilot_tuned.yaml``, written by ``scripts/identify_and_tune.py``); ``gains_preset``
@@ -79,7 +80,9 @@ class AutopilotNode(LockstepNode):
         for key in INPUTS:
             self.add_input(key)
         self.add_output('glider_actuator_command', rate)
-        self.add_step(rate, self.step, inputs=INPUTS, outputs=['glider_actuator_command'])
+        self.add_output('glider_autopilot_status', rate)
+        self.add_step(rate, self.step, inputs=INPUTS,
+                      outputs=['glider_actuator_command', 'glider_autopilot_status'])
 
     def _check_unknown_overrides(self, known: set[str]) -> None:
         overrides = getattr(self, '_parameter_overrides', {}) or {}
@@ -197,7 +200,9 @@ class AutopilotNode(LockstepNode):
             self._report_phase_change()
         self._last['command'] = command
         return {'glider_actuator_command':
-                convert.joint_state_msg('glider_actuator_command', position=command)}
+                convert.joint_state_msg('glider_actuator_command', position=command),
+                'glider_autopilot_status': convert.joint_state_msg(
+                    'glider_autopilot_status', position=[float(self.aborted is not None)])}
 
     def _report_phase_change(self) -> None:
         phase = int(self.autopilot.vbs.phase[0])

@@ -5,7 +5,9 @@ status (``glider_gps``); publishes the autopilot references (``glider_reference`
 glide pitch magnitude, depth band, surface request) and the navigation estimate in the path
 frame (``glider_cross_track``) at 1 Hz, the active waypoints (latched ``glider_path``) and the
 mission state transitions on ``/diagnostics``. A ``nav_msgs/Path`` on ``glider_set_path``
-replaces the waypoints at the next guidance tick.
+replaces the waypoints at the next guidance tick. The autopilot's abort to the surface
+(``glider_autopilot_status``, read delayed: the one stamped before the tick) ends the mission:
+state ABORTED (terminal), reported as ERROR, the surface requested from then on.
 
 Waypoint convention (``path_origin``): ``first_waypoint`` (default; the mission config's
 "the path runs from each waypoint to the next", the thesis' (x_k, y_k) -> (x_k+1, y_k+1)) - the
@@ -79,10 +81,12 @@ class GuidanceNode(LockstepNode):
 
         self.add_input('glider_nav_odom')
         self.add_input('glider_gps')
+        # the autopilot steps after the guidance within a tick: its status is read delayed
+        self.add_input('glider_autopilot_status', delayed=True)
         self.add_output('glider_reference')
         self.add_output('glider_cross_track')
         self.add_step(self.rate_parameter('rate_hz', topics.TOPICS['glider_reference'].rate_hz),
-                      self.step, inputs=['glider_nav_odom', 'glider_gps'],
+                      self.step, inputs=['glider_nav_odom', 'glider_gps', 'glider_autopilot_status'],
                       outputs=['glider_reference', 'glider_cross_track'])
         self._path_pub = self.create_publisher(Path, topics.TOPICS['glider_path'].name,
                                                qos.profile(topics.TOPICS['glider_path'].qos))
@@ -153,10 +157,16 @@ class GuidanceNode(LockstepNode):
             self.guidance.set_waypoints(path)
             self._publish_path(path)
             self._report(f'path replaced: {len(path)} points', {'event': 'set_path'})
+        aborted = []
+        if self._autopilot_aborted(inputs.get('glider_autopilot_status')):
+            aborted = self.guidance.abort(t_s, np.array([True]), 'autopilot aborted to the surface '
+                                          '(the reason is in its /diagnostics)')
         out = self.guidance.step(t_s, nav[None, :2], nav[None, 2], np.array([fix]))
         self._last_out = out
-        for tr in out.transitions:
+        for tr in aborted + out.transitions:
             level = DiagnosticStatus.WARN if tr.reason.startswith(_WARN_REASONS) else DiagnosticStatus.OK
+            if tr.to_state == MissionState.ABORTED:
+                level = DiagnosticStatus.ERROR
             self._report(f'{tr.from_state.name} -> {tr.to_state.name}: {tr.reason}',
                          {'event': 'transition', 'from': tr.from_state.name,
                           'to': tr.to_state.name, 'reason': tr.reason,
@@ -186,6 +196,17 @@ class GuidanceNode(LockstepNode):
             raise RuntimeError('guidance: no finite navigation estimate yet on '
                                f'{topics.TOPICS["glider_nav_odom"].name}')
         return self._last_nav
+
+    def _autopilot_aborted(self, msg) -> bool:
+        """The autopilot's status says it aborted (None before its first message: no)."""
+        if msg is None:
+            return False
+        try:
+            (aborted,) = convert.joint_state_values(msg, 'glider_autopilot_status')
+        except ValueError as exc:
+            self.warn_input('glider_autopilot_status', f'{exc}: not read')
+            return False
+        return bool(aborted > 0.5)
 
     def _has_fix(self, msg) -> bool:
         if msg is None or msg.status.status < NavSatStatus.STATUS_FIX:

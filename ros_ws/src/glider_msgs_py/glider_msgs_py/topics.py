@@ -63,6 +63,9 @@ JOINT_NAMES: dict[str, tuple[tuple[str, str], ...]] = {
     # 0 = dive/climb cycles).
     'glider_reference': (('yaw', 'rad'), ('pitch_abs', 'rad'), ('depth_min', 'm'),
                          ('depth_max', 'm'), ('surface', '1')),
+    # position = aborted (1 = the autopilot has aborted the mission to the surface, latched;
+    # 0 = flying the guidance's references).
+    'glider_autopilot_status': (('aborted', '1'),),
     # velocity = propeller shaft speed n (rad/s), > 0 forward thrust.
     'usv_thrusters': (('port_propeller', 'rad/s'), ('starboard_propeller', 'rad/s')),
     # position = surge speed reference (m/s), yaw reference (rad, ENU).
@@ -132,6 +135,12 @@ _REGISTRY: tuple[TopicSpec, ...] = (
        'Actuator setpoints (positions, JOINT_NAMES["glider_actuators"]); the plant applies the '
        'latest one stamped before its tick, through rate limits and saturation.',
        rate_param='rate_hz', extra={'joints': 'glider_actuators'}),
+    _T('glider_autopilot_status', '/glider/autopilot/status', 'sensor_msgs/msg/JointState',
+       GLIDER_BASE, 'lockstep', 2.0, AUTOPILOT, (GUIDANCE, RECORDER),
+       'Autopilot state (JOINT_NAMES["glider_autopilot_status"]): aborted = 1 once it has '
+       'aborted the mission to the surface (a lost sensor; the reason is on /diagnostics). The '
+       'guidance reads the one stamped before its tick and ends the mission (ABORTED).',
+       rate_param='rate_hz', extra={'joints': 'glider_autopilot_status'}),
     # --- glider sensors ------------------------------------------------------------------
     _T('glider_imu', '/glider/imu', 'sensor_msgs/msg/Imu', GLIDER_BASE, 'lockstep', 10.0, IMU,
        (DEAD_RECKONING, AUTOPILOT, RECORDER),

@@ -6,19 +6,17 @@
 """
 from __future__ import annotations
 
-from rcl_interfaces.msg import ParameterDescriptor
-
+from glider_msgs_py.param_values import DYNAMIC
 from glider_msgs_py.seeding import node_rng
 
 from .node_params import declare
 from .sensors.faults import FaultWindows, SpikeParams
 
-_ANY = ParameterDescriptor(dynamic_typing=True)
 PREFIX = 'faults.'
 
 
 def _numbers(node, name: str) -> list[float]:
-    value = node.declare_parameter(name, [], _ANY).value
+    value = node.declare_parameter(name, [], DYNAMIC).value
     if value is None:
         return []
     if isinstance(value, (int, float)) and not isinstance(value, bool):

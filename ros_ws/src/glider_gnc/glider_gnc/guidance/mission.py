@@ -32,11 +32,12 @@ class MissionState(IntEnum):
     AWAITING_FIX = 2  # at the surface, no fix yet
     REINIT = 3        # fix received, navigation re-initialising
     DONE = 4          # last waypoint reached, holding at the surface
+    ABORTED = 5       # the autopilot aborted the mission to the surface: no more dives (terminal)
 
 
 SUBMERGED_STATES = (MissionState.DIVING, MissionState.SURFACING)
 # plain ints for the array comparisons of the hot path
-_DIVING, _SURFACING, _AWAITING_FIX, _REINIT, _DONE = (int(s) for s in MissionState)
+_DIVING, _SURFACING, _AWAITING_FIX, _REINIT, _DONE, _ABORTED = (int(s) for s in MissionState)
 
 
 def submerged(state: np.ndarray) -> np.ndarray:
@@ -134,7 +135,7 @@ class Mission:
     def set_waypoints(self, waypoints: np.ndarray) -> None:
         """Replace the path: every glider restarts at leg 1 (waypoint 0 -> 1); a glider that
         had finished dives again, the others keep their state (a surfaced one dives after its
-        fix)."""
+        fix; an aborted one stays aborted)."""
         w = validate_waypoints(waypoints)
         self.waypoints = np.broadcast_to(w, (self.n,) + w.shape[-2:]).copy()
         self.lengths = leg_lengths(self.waypoints)
@@ -245,6 +246,17 @@ class Mission:
         self.dive_start_s[new_dive] = t_s
         self.dive_distance_m[new_dive] = 0.0
         self.dives += new_dive
+        return events
+
+    def abort(self, t_s: float, mask: np.ndarray, reason: str) -> list[Transition]:
+        """End the mission of the gliders in ``mask`` (N,): the autopilot latched an abort to
+        the surface (a lost sensor), so no state of Algorithm 3 applies any more. ABORTED is
+        terminal: ``update`` and a new path leave it. Returns the transitions."""
+        mask = np.asarray(mask, dtype=bool).reshape(self.n) & (self.state != _ABORTED)
+        events = [Transition(int(i), t_s, MissionState(int(self.state[i])), MissionState.ABORTED,
+                             int(self.target[i]), reason) for i in np.flatnonzero(mask)]
+        self.state[mask] = _ABORTED
+        self.entered_s[mask] = t_s
         return events
 
     def dive_limit_s(self) -> np.ndarray:

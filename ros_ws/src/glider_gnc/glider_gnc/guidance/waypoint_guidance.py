@@ -55,6 +55,11 @@ class WaypointGuidance:
         self.mission.set_waypoints(waypoints)
         self.los.reset()
 
+    def abort(self, t_s: float, mask: np.ndarray, reason: str) -> list[Transition]:
+        """The autopilot aborted these gliders (N,) to the surface: their missions end
+        (MissionState.ABORTED, surface requested from then on); returns the transitions."""
+        return self.mission.abort(t_s, mask, reason)
+
     def step(self, t_s: float, nav_ne: np.ndarray, nav_depth_m: np.ndarray,
              gps_fix: np.ndarray) -> GuidanceOutput:
         """One guidance step at sim time t_s (s) from the navigation estimate (north/east

@@ -19,7 +19,8 @@ from ..stamps import NS_PER_S
 from ..topics import ACOUSTIC, DEAD_RECKONING
 from .actuators import PumpEnergyParams, pump_work, travel
 from .cross_track import CrossTrack, error_stats, true_cross_track
-from .mission_events import DONE, reported_surfacings, state_at, transitions, waypoints_reached
+from .mission_events import (ABORTED, DONE, ENDED, reported_surfacings, state_at, transitions,
+                             waypoints_reached)
 from .run_data import RunData
 from .series import PathVersion
 from .surfacing import Dive, SurfacingParams, dives, nav_error, surfacing_rows
@@ -105,7 +106,7 @@ def _cross_track_section(run: RunData, ev: Evaluation, trs) -> dict[str, Any]:
         return out
     truth = run.truth
     ct = true_cross_track(truth.t_ns, truth.ned[:, :2], ev.paths, run.cross_track)
-    following = state_at(truth.t_s, trs) != DONE
+    following = ~np.isin(state_at(truth.t_s, trs), ENDED)
     ev.cross, ev.following = ct, following
     overall = error_stats(ct.cross_left_m[following])
     out.update({'cross_track_mean_abs_m': overall['mean_abs_m'], 'cross_track_rms_m': overall['rms_m'],
@@ -143,6 +144,7 @@ def _waypoint_section(run: RunData, ev: Evaluation, trs) -> dict[str, Any]:
     return {'waypoints_reached': len(reached),
             'waypoints_total': (len(last) - 1) if last is not None else None,
             'mission_done': any(tr.to_state == DONE for tr in trs),
+            'mission_aborted': any(tr.to_state == ABORTED for tr in trs),
             'waypoint_true_distance_at_reach_m': miss}
 
 

@@ -17,6 +17,8 @@ from ..topics import DEAD_RECKONING, GUIDANCE
 from .series import DiagnosticEvent
 
 DONE = 'DONE'
+ABORTED = 'ABORTED'
+ENDED = (DONE, ABORTED)     # terminal states: the glider no longer follows the path
 PATH_REPLACED = 'path replaced'
 _REACHED = re.compile(r'^waypoint (\d+) reached')
 
