@@ -87,8 +87,9 @@ def test_same_seed_reproduces_the_run_bit_for_bit(default_run, tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     first, again = _raw(bag), _raw(tmp_path / 'again')
     for name in ('/glider/truth/odom', '/glider/nav/odom', '/usv/truth/odom', '/glider/actuators/command',
-                 '/glider/imu', '/usv/acoustic/fix'):
-        assert first[name] == again[name], name   # same stamps, same bytes
+                 '/glider/imu', '/usv/acoustic/fix', '/glider/guidance/reference',
+                 '/glider/autopilot/status', '/tf'):
+        assert first[name] == again[name], name   # same stamps, same bytes, same order
 
 
 def test_one_process_per_node_gives_the_same_trajectories(tmp_path):

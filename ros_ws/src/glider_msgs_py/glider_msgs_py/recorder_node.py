@@ -4,7 +4,9 @@ Subscribes with raw subscriptions to every topic the lockstep nodes announce plu
 topics, and writes them with ``rosbags`` (profile ros2, ros2msg schemas, cdr messages, offered
 QoS in the metadata). Log times are sim time: the header stamp for lockstep topics, the latest
 tick for event topics. From the vehicles' true odometry it adds a ``/tf`` stream
-(tf2_msgs/TFMessage, built with ``cdr_codec``) so Foxglove's 3D panel shows the vehicles.
+(tf2_msgs/TFMessage, built with ``cdr_codec``) so Foxglove's 3D panel shows the vehicles; the
+USV's transform is logged 1 ns after the glider's of the same tick (stamps unchanged), so the
+two come out of the bag in the same order whatever order they arrived in.
 Messages go into the open MCAP chunk in one call each (``mcap_fast_write``); in the one-process
 graph the lockstep topics and /clock arrive through the in-process transport. It takes part in
 the lockstep: ``/recorder/progress`` at t says every message stamped <= t is written, which
@@ -169,7 +171,7 @@ class RecorderNode(LockstepNode):
         self._fast_write(self._connection(topic), t_ns, data)
         self.message_counts[topic] += 1
         if self.record_tf and key in TF_SOURCES:
-            self._write_tf(t_ns, data)
+            self._write_tf(t_ns + TF_SOURCES.index(key), data)
 
     def _write_tf(self, t_ns: int, data: bytes) -> None:
         odom = _ODOM.decode(data)
