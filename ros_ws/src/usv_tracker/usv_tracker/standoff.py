@@ -9,10 +9,11 @@ propellers stopped, which is what saves energy, and holds station while the glid
 - follow -> idle when d falls below R_in = ``idle_ratio`` R_s (the glider came back, as in a
   spiral);
 - following aims at the nearest point of the circle R_f = ``follow_ratio`` R_s around the
-  target (0.95: just inside the circle, so taking up the follow costs no catch-up burst — with
-  0.8 the 1 h straight case used 104 kJ instead of 100 kJ at R_s = 150 m): the CB law of eq. 5.2-5.3 is applied to P~_s = P~ (1 - R_f / d)^+, so a glider
-  running straight is followed at distance R_f at its own speed (no burst-and-coast, the
-  cheapest way to keep up given that propeller power grows with speed^1.5).
+  target (0.95: just inside the circle, so taking up the follow costs no catch-up burst; with
+  0.8 the 1 h straight case used 104 kJ instead of 100 kJ at R_s = 150 m): the CB law of
+  eq. 5.2-5.3 is applied to P~_s = P~ (1 - R_f / d)^+, so a glider running straight is
+  followed at distance R_f at its own speed (no burst-and-coast, the cheapest way to keep up
+  given that propeller power grows with speed^1.5).
 - a track whose position standard deviation exceeds ``lost_std_m`` (long dropouts) is closed
   in on (aim radius R_in / 2) until the fixes come back.
 
