@@ -10,10 +10,11 @@ a saw-tooth along a straight line. Glider start (0, 0, heading 0); ocean current
 towards east (beta_c = pi/2); Otter start case 1 (0, -30 m, 0), case 2 (-100, -35 m, -pi/2);
 CB guidance U_a = 0.5 m/s, Lambda = 10 m, LOS lambda = 5 m. For each case three trackers run on
 the same glider: intercept with the thesis' LOS decomposition, intercept with the direct
-decomposition, and stand-off (radius 150 m); ``--standoff-radii`` adds stand-off runs with other
-radii (the energy / fix-quality trade-off, ``standoff_tradeoff`` in results.json and
-``standoff_tradeoff.png``). The USV knows the glider only through its acoustic fixes. The glider is glider_sim's GliderBatch; the USV side is usv_tracker's UsvChain
-(the cores and schedule of the six USV nodes, tested equal to the node graph).
+decomposition, and stand-off (radius 150 m); ``--standoff-radii`` adds stand-off runs with
+other radii (the energy / fix-quality trade-off, ``standoff_tradeoff`` in results.json and
+``standoff_tradeoff.png``). The USV knows the glider only through its acoustic fixes. The
+glider is glider_sim's GliderBatch; the USV side is usv_tracker's UsvChain (the cores and
+schedule of the six USV nodes, tested equal to the node graph).
 
 Writes ``results.json`` (settings, per-run figures, the issue's targets met or not) and PNG
 plots (tracks, range, energy, estimator error, control) into ``--out``.
