@@ -53,7 +53,7 @@ def test_cross_track_of_the_true_position_per_leg_and_overall(metrics):
 
 def test_waypoints_surfacings_and_run_figures(metrics):
     assert metrics['waypoints_reached'] == 1 and metrics['waypoints_total'] == 2
-    assert metrics['mission_done'] is False
+    assert metrics['mission_done'] is False and metrics['mission_aborted'] is False
     assert metrics['surfacings'] == len(RUN.dives)
     # the true position when the guidance declared waypoint 1 reached (t = 200 s) is on it
     assert metrics['waypoint_true_distance_at_reach_m'] == [pytest.approx(0.0, abs=1e-6)]
@@ -140,3 +140,13 @@ def test_reports_hold_the_numbers(metrics):
     row = next(line for line in table.splitlines() if line.startswith('| cross_track_mean_abs_m |'))
     assert row.split('|')[2].strip() == f'{metrics["cross_track_mean_abs_m"]:.4g}'
     assert row.split('|')[3].strip() == '9.5'
+
+
+def test_an_aborted_mission_stops_following_like_a_finished_one():
+    from glider_msgs_py.analysis.mission_events import ENDED, Transition, state_at
+    trs = [Transition(10.0, 'DIVING', 'SURFACING', 'waypoint 1 reached', 2),
+           Transition(20.0, 'SURFACING', 'ABORTED', 'autopilot aborted to the surface', 2)]
+    t = np.array([0.0, 15.0, 19.9, 20.0, 30.0])
+    states = state_at(t, trs)
+    assert list(states) == ['DIVING', 'SURFACING', 'SURFACING', 'ABORTED', 'ABORTED']
+    assert list(~np.isin(states, ENDED)) == [True, True, True, False, False]
