@@ -135,3 +135,63 @@ def test_surfacing_log_scores_every_estimator_against_the_truth():
     assert row['biased_error_pct'] == pytest.approx(100 * row['biased_error_m'] / row['distance_m'])
     s = summarise(log.rows, ['good', 'biased'])
     assert s['surfacings'] == 1 and s['biased']['median_pct'] == pytest.approx(5.0, rel=0.05)
+
+
+def _dives(estimator, current, starts, length_s=1500.0, gap_s=300.0):
+    """Feed noise-free dives: no relative motion, the fixes show the integral of current(t)
+    over each dive [t0, t0 + length_s]. Returns the dives' true mean currents."""
+    means = []
+    for t0 in starts:
+        t1 = t0 + length_s
+        ts = np.linspace(t0, t1, 2001)
+        mean = np.trapezoid(np.array([current(x) for x in ts]), ts, axis=0) / length_s
+        estimator.update(t1, np.array([True]), (mean * length_s)[None, :], np.zeros((1, 2)),
+                         np.array([length_s]))
+        means.append(mean)
+    return means
+
+
+def test_constant_model_uses_the_estimate_as_is():
+    est = CurrentEstimator(2, np.array([0.1, -0.2]))
+    assert est.at(123.0) is est.estimate
+
+
+def test_trend_model_extrapolates_a_turning_current_where_the_constant_one_lags():
+    from glider_gnc.navigation.current_estimation import current_estimator
+    # an M2-like ellipse: 0.2 m/s turning with the 12.42 h period
+    omega = 2.0 * math.pi / (12.42 * 3600.0)
+
+    def tide(t):
+        return np.array([0.2 * math.cos(omega * t), 0.2 * math.sin(omega * t)])
+
+    starts = [k * 1800.0 for k in range(6)]
+    errors = {}
+    for model in ('constant', 'trend'):
+        est = current_estimator(1, None, CurrentEstimatorParams(model=model, fix_std_m=3.0,
+                                                                velocity_error_std_mps=0.003))
+        _dives(est, tide, starts)
+        # the next dive, 1800 s on: what the dead reckoning would integrate vs the truth
+        t0 = starts[-1] + 1800.0
+        ts = np.linspace(t0, t0 + 1500.0, 301)
+        errors[model] = max(float(np.linalg.norm(est.at(t)[0] - tide(t))) for t in ts)
+    # the constant model is one dive stale: up to |dc/dt| (2.8e-5 m/s^2) x 2550 s = 7 cm/s
+    assert 0.03 < errors['constant'] < 0.1
+    assert errors['trend'] < 0.4 * errors['constant']         # left: the curvature, ~1.3 cm/s
+
+
+def test_trend_model_keeps_a_constant_current_and_a_zero_rate():
+    from glider_gnc.navigation.current_trend import CurrentTrendEstimator
+    est = CurrentTrendEstimator(1, None, CurrentEstimatorParams(model='trend'))
+    assert np.all(est.at(1e4) == 0.0)                         # the prior, no rate yet
+    _dives(est, lambda t: np.array([0.25, -0.1]), [k * 1800.0 for k in range(5)])
+    np.testing.assert_allclose(est.estimate[0], [0.25, -0.1], atol=1e-4)
+    assert np.all(np.abs(est.rate[0]) * 3600.0 < 1e-3)       # < 1 mm/s per hour
+    np.testing.assert_allclose(est.at(est.t_ref[0] + 1800.0)[0], [0.25, -0.1], atol=1e-3)
+    assert est.dives[0] == 5 and np.isfinite(est.t_ref[0])
+    # the variance grows again away from the reference time
+    assert est.variance_at(est.t_ref[0] + 3600.0)[0] > est.variance[0]
+
+
+def test_unknown_current_model_is_named():
+    with pytest.raises(ValueError, match='model'):
+        CurrentEstimatorParams(model='harmonic')

@@ -258,3 +258,24 @@ def test_node_defaults_are_the_cores_default_params(ros_context, tmp_path):
         Parameter('method', value='slocum'), Parameter('depth_std_m', value=0.02)])
     assert node.params.depth_rate.depth_std == 0.02 != default_params('slocum').depth_rate.depth_std
     node.destroy_node()
+
+
+def test_current_model_parameter_selects_the_trend_estimator(ros_context):
+    from glider_gnc.navigation.current_estimation import CurrentEstimator
+    from glider_gnc.navigation.current_trend import CurrentTrendEstimator
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[
+        Parameter('method', value='slocum'), Parameter('current_model', value='trend'),
+        Parameter('current_trend_random_walk_mps_per_h_per_sqrt_h', value=0.1)])
+    try:
+        assert isinstance(node.core.current, CurrentTrendEstimator)
+        assert node.params.current.trend_random_walk_mps_per_h_per_sqrt_h == 0.1
+    finally:
+        node.destroy_node()
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[Parameter('method', value='slocum')])
+    try:
+        assert type(node.core.current) is CurrentEstimator
+    finally:
+        node.destroy_node()
+    with pytest.raises(ValueError, match='model'):
+        DeadReckoningNode(context=ros_context, parameter_overrides=[
+            Parameter('method', value='slocum'), Parameter('current_model', value='harmonic')])

@@ -39,6 +39,8 @@ BAD = [  # (config patch, text the error must contain)
     ({'glider': {'start': {'depth_m': -4}}}, 'glider.start.depth_m: must be in'),
     ({'glider': {'navigation': {'method': 'gps'}}}, 'glider.navigation.method: must be one of'),
     ({'glider': {'navigation': {'model': 'no_such_model.npz'}}}, 'glider.navigation.model: file'),
+    ({'glider': {'navigation': {'current_model': 'harmonic'}}},
+     'glider.navigation.current_model: must be one of'),
     ({'glider': {'dvl': 'yes'}}, 'glider.dvl: must be true or false'),
     ({'usv': {'mode': 'chase'}}, 'usv.mode: must be one of'),
     ({'usv': {'enabled': 1}}, 'usv.enabled: must be true or false'),
@@ -87,9 +89,11 @@ def test_unreadable_yaml_names_file_and_line(tmp_path):
 
 
 def test_node_parameters_follow_the_config(default_raw):
-    cfg = mc.validate(_merge(default_raw, {'usv': {'mode': 'standoff'}, 'glider': {'dvl': True}}))
+    cfg = mc.validate(_merge(default_raw, {'usv': {'mode': 'standoff'}, 'glider': {
+        'dvl': True, 'navigation': {'method': 'rnn', 'model': '', 'current_model': 'trend'}}}))
     params = mc.node_parameters(cfg, bag_path='/tmp/x')
     assert 'dvl_sensor' in params and params['cb_tracker']['mode'] == 'standoff'
+    assert params['dead_reckoning']['current_model'] == 'trend'
     assert params['guidance']['waypoints_east_m'] == [0.0, 0.0, 1500.0]
     assert params['glider_plant']['current_direction_deg'] == 90.0
     assert params['clock']['expected_nodes'] == mc.node_names(cfg)

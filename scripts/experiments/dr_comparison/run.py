@@ -26,7 +26,8 @@ import numpy as np
 METHOD_STYLE = {'slocum': ('Slocum (Alg. 1)', 'tab:red'), 'rnn': ('RNN (Alg. 2)', 'tab:blue'),
                 'oracle': ('oracle (true v_r)', 'tab:green'),
                 'slocum_no_current': ('Slocum, no current est.', 'salmon'),
-                'rnn_no_current': ('RNN, no current est.', 'lightblue')}
+                'rnn_no_current': ('RNN, no current est.', 'lightblue'),
+                'rnn_trend': ('RNN, current + trend', 'tab:purple')}
 
 
 def parse_args(argv):

@@ -93,7 +93,13 @@ class DeadReckoningNode(LockstepNode):
                 prior_std_mps=self._param('current_prior_std_mps', d.current.prior_std_mps),
                 random_walk_mps_per_sqrt_h=self._param('current_random_walk_mps_per_sqrt_h',
                                                        d.current.random_walk_mps_per_sqrt_h),
-                fix_std_m=fix_std_m))
+                fix_std_m=fix_std_m,
+                model=self._param('current_model', d.current.model),
+                trend_prior_mps_per_h=self._param('current_trend_prior_mps_per_h',
+                                                  d.current.trend_prior_mps_per_h),
+                trend_random_walk_mps_per_h_per_sqrt_h=self._param(
+                    'current_trend_random_walk_mps_per_h_per_sqrt_h',
+                    d.current.trend_random_walk_mps_per_h_per_sqrt_h)))
         self.core = DeadReckoning(1, self.params, self.model, initial[None, :], prior[None, :])
         self.depth_gate = DepthGate(1, DepthGateParams(
             max_rate_mps=self._param('depth_gate.max_rate_mps', DepthGateParams.max_rate_mps),

@@ -119,6 +119,7 @@ SCHEMA: dict[str, Any] = {
         'navigation': {
             'method': ('str', 'rnn', _choice('rnn', 'slocum', 'truth', 'oracle')),
             'model': ('str', '', None),
+            'current_model': ('str', 'constant', _choice('constant', 'trend')),
         },
         'depth_band_m': ('list', [5.0, 60.0], _depth_band),
         'dvl': ('bool', False, None),
@@ -290,6 +291,7 @@ def node_parameters(cfg: Mapping[str, Any], *, bag_path: str = '', rtf: float = 
     params[t.GPS].update(datum)
     params[t.DEAD_RECKONING].update({
         'method': g['navigation']['method'], 'model_path': g['navigation']['model'],
+        'current_model': g['navigation']['current_model'],
         'initial_north_m': start['north_m'], 'initial_east_m': start['east_m'], **datum})
     wps = g['waypoints']
     params[t.GUIDANCE].update({

@@ -17,6 +17,7 @@ from glider_msgs_py.geodesy import Datum
 from ..guidance.los import LosParams
 from ..guidance.mission import MissionParams
 from ..guidance.path import path_from_start, validate_waypoints
+from ..navigation.current_estimation import CURRENT_MODELS
 
 NAVIGATION_METHODS = ('truth', 'rnn', 'slocum', 'oracle')
 PATH_ORIGINS = ('first_waypoint', 'start')
@@ -32,7 +33,8 @@ class GliderScenario:
     current: the ``current:`` mapping of a mission config (glider_sim.currents).
     los, mission: guidance parameters (eq. 4.6-4.10, Algorithm 3).
     navigation: 'truth' (guidance on the true position), 'rnn', 'slocum' or 'oracle'
-      (dead reckoning, glider_gnc.navigation); model_path: LSTM model file ('' = shipped one).
+      (dead reckoning, glider_gnc.navigation); model_path: LSTM model file ('' = shipped one);
+      current_model: 'constant' | 'trend' (the dead reckoning's current estimator).
     noise_scale: multiplies every sensor error (the sensor nodes' ``noise_scale``: 1 = Table
       3.1 IMU/AHRS, transducer and GPS errors, 0 = perfect sensors).
     gains_preset: autopilot gain table ('thesis' | 'paper'); seed: the mission seed.
@@ -50,6 +52,7 @@ class GliderScenario:
     mission: MissionParams = field(default_factory=MissionParams)
     navigation: str = 'rnn'
     model_path: str = ''
+    current_model: str = 'constant'
     noise_scale: float = 1.0
     gains_preset: str = 'thesis'
     seed: int = 1
@@ -58,6 +61,8 @@ class GliderScenario:
     def __post_init__(self) -> None:
         if self.navigation not in NAVIGATION_METHODS:
             raise ValueError(f'navigation: {self.navigation!r} is not one of {NAVIGATION_METHODS}')
+        if self.current_model not in CURRENT_MODELS:
+            raise ValueError(f'current_model: {self.current_model!r} is not one of {CURRENT_MODELS}')
         if self.path_origin not in PATH_ORIGINS:
             raise ValueError(f'path_origin: {self.path_origin!r} is not one of {PATH_ORIGINS}')
         if not (np.isfinite(self.noise_scale) and self.noise_scale >= 0.0):
@@ -94,5 +99,6 @@ def from_mission_config(cfg: Mapping[str, Any], *, noise_scale: float = 1.0,
                               max_submerged_s=float(gd['max_submerged_s']),
                               dive_growth=float(gd['dive_growth'])),
         navigation=g['navigation']['method'], model_path=g['navigation']['model'],
-        noise_scale=noise_scale, seed=int(cfg['seed']),
+        current_model=g['navigation']['current_model'], noise_scale=noise_scale,
+        seed=int(cfg['seed']),
         datum_deg=(float(cfg['datum']['lat']), float(cfg['datum']['lon'])))

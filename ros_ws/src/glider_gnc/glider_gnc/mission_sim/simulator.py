@@ -79,9 +79,13 @@ def build_current(scenarios: Sequence[GliderScenario]) -> CurrentModel:
                              for c, s in zip(cfgs, scenarios)])
 
 
-def navigation_params(method: str, model, schedule: Schedule) -> DeadReckoningParams:
-    """The dead-reckoning parameters the navigation node uses by default (the same function)."""
-    return default_params(method, model, 1.0 / schedule.imu_hz)
+def navigation_params(method: str, model, schedule: Schedule,
+                      current_model: str = 'constant') -> DeadReckoningParams:
+    """The dead-reckoning parameters the navigation node uses by default (the same function),
+    with the mission's current model."""
+    p = default_params(method, model, 1.0 / schedule.imu_hz)
+    return p if current_model == p.current.model else replace(
+        p, current=replace(p.current, model=current_model))
 
 
 @dataclass
@@ -131,8 +135,8 @@ class MissionSimulator:
 
     def _navigation_groups(self) -> list[_NavGroup]:
         out = []
-        for (method, model_path), idx in groups([(s.navigation, s.model_path)
-                                                 for s in self.scenarios]):
+        for (method, model_path, current_model), idx in groups(
+                [(s.navigation, s.model_path, s.current_model) for s in self.scenarios]):
             if method == 'truth':
                 out.append(_NavGroup(method, idx, None))
                 continue
@@ -140,8 +144,9 @@ class MissionSimulator:
             if method == 'rnn':
                 model = load_model(model_path or default_model_path())
             start = np.array([self.scenarios[i].start_ne_m for i in idx], dtype=float)
-            core = DeadReckoning(len(idx), navigation_params(method, model, self.schedule), model,
-                                 start, np.zeros((len(idx), 2)))
+            core = DeadReckoning(len(idx), navigation_params(method, model, self.schedule,
+                                                             current_model),
+                                 model, start, np.zeros((len(idx), 2)))
             out.append(_NavGroup(method, idx, core))
         return out
 

@@ -11,12 +11,18 @@ isotropic: predict var += q (t - t_last), measurement variance r = velocity_erro
 2 fix_std^2 / T^2 (the observer's speed error does not average out over a dive; the two fix
 errors do). The first dive uses the prior (zero or a configured value) with ``prior_std``.
 The simulator's current is never an input: only fixes and the relative dead reckoning.
+
+``model = 'trend'`` (``glider_gnc.navigation.current_trend``) also estimates the current's rate
+of change, so the dead reckoning extrapolates it through the next dive (tidal waters).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+
+CURRENT_MODELS = ('constant', 'trend')
 
 
 @dataclass(frozen=True)
@@ -26,7 +32,12 @@ class CurrentEstimatorParams:
     (m/s per sqrt(hour)); velocity_error_std_mps: slowly varying error of the relative-velocity
     observer (m/s); fix_std_m: GPS horizontal error (m, per axis); min_interval_s: shorter fix
     gaps are not dives and give no current sample (s); max_current_mps: larger samples are
-    rejected as outliers (m/s)."""
+    rejected as outliers (m/s).
+
+    model: 'constant' (the current is held over a dive) or 'trend' (current and its rate of
+    change, extrapolated; ``current_trend``); trend_prior_mps_per_h: 1-sigma prior of the rate
+    (m/s per hour; an M2 tide of amplitude A turns at up to 0.51 A per hour);
+    trend_random_walk_mps_per_h_per_sqrt_h: how fast the rate itself may change."""
 
     prior_std_mps: float = 0.3
     random_walk_mps_per_sqrt_h: float = 0.05
@@ -34,8 +45,16 @@ class CurrentEstimatorParams:
     fix_std_m: float = 5.0
     min_interval_s: float = 120.0
     max_current_mps: float = 1.5
+    model: str = 'constant'
+    trend_prior_mps_per_h: float = 0.1
+    trend_random_walk_mps_per_h_per_sqrt_h: float = 0.2
 
     def __post_init__(self) -> None:
+        if self.model not in CURRENT_MODELS:
+            raise ValueError(f'CurrentEstimatorParams.model: {self.model!r} is not one of '
+                             f'{CURRENT_MODELS}')
+        if not (self.trend_prior_mps_per_h >= 0.0 and self.trend_random_walk_mps_per_h_per_sqrt_h >= 0.0):
+            raise ValueError('CurrentEstimatorParams: the trend prior and random walk must be >= 0')
         for name in ('prior_std_mps', 'velocity_error_std_mps', 'fix_std_m', 'max_current_mps'):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f'CurrentEstimatorParams.{name} must be > 0')
@@ -64,10 +83,33 @@ class CurrentEstimator:
         self.dives = np.zeros(n, dtype=int)
         self.last_sample = np.full((n, 2), np.nan)
 
+    def at(self, t: float) -> np.ndarray:
+        """The current (N, 2) m/s the dead reckoning uses at time t (s): the estimate."""
+        return self.estimate
+
     def variance_at(self, t: float) -> np.ndarray:
         """Variance (m/s)^2 per axis of the estimate propagated to time t (s)."""
         age = np.where(np.isfinite(self.t_last), t - self.t_last, 0.0)
         return self.variance + self.params.process_noise * np.maximum(age, 0.0)
+
+    def samples(self, mask: np.ndarray, fix_displacement: np.ndarray,
+                relative_displacement: np.ndarray, interval_s: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dive-averaged current samples (N, 2) m/s, usable (N,), interval (N,) s): a long
+        enough dive and a plausible sample."""
+        p = self.params
+        mask = np.asarray(mask, dtype=bool)
+        interval = np.asarray(interval_s, dtype=float)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            sample = (np.asarray(fix_displacement) - np.asarray(relative_displacement)) / interval[:, None]
+        ok = mask & (interval >= max(p.min_interval_s, 1e-9)) & np.all(np.isfinite(sample), axis=1)
+        ok &= np.linalg.norm(np.where(np.isfinite(sample), sample, 0.0), axis=1) <= p.max_current_mps
+        return sample, ok, interval
+
+    def sample_variance(self, interval_s: np.ndarray) -> np.ndarray:
+        """Measurement variance (m/s)^2 of a dive sample over ``interval_s`` (s)."""
+        p = self.params
+        return p.velocity_error_std_mps ** 2 + 2.0 * p.fix_std_m ** 2 / interval_s ** 2
 
     def update(self, t: float, mask: np.ndarray, fix_displacement: np.ndarray,
                relative_displacement: np.ndarray, interval_s: np.ndarray) -> np.ndarray:
@@ -76,17 +118,12 @@ class CurrentEstimator:
         Returns a bool array of the vehicles whose estimate was updated (long enough dive and
         a plausible sample).
         """
-        p = self.params
-        mask = np.asarray(mask, dtype=bool)
-        interval = np.asarray(interval_s, dtype=float)
-        with np.errstate(invalid='ignore', divide='ignore'):
-            sample = (np.asarray(fix_displacement) - np.asarray(relative_displacement)) / interval[:, None]
-        ok = mask & (interval >= max(p.min_interval_s, 1e-9)) & np.all(np.isfinite(sample), axis=1)
-        ok &= np.linalg.norm(np.where(np.isfinite(sample), sample, 0.0), axis=1) <= p.max_current_mps
+        sample, ok, interval = self.samples(mask, fix_displacement, relative_displacement,
+                                            interval_s)
         if not ok.any():
             return ok
         var_pred = self.variance_at(t)[ok]
-        r = p.velocity_error_std_mps ** 2 + 2.0 * p.fix_std_m ** 2 / interval[ok] ** 2
+        r = self.sample_variance(interval[ok])
         gain = var_pred / (var_pred + r)
         self.estimate[ok] += gain[:, None] * (sample[ok] - self.estimate[ok])
         self.variance[ok] = (1.0 - gain) * var_pred
@@ -94,3 +131,12 @@ class CurrentEstimator:
         self.dives[ok] += 1
         self.last_sample[ok] = sample[ok]
         return ok
+
+
+def current_estimator(n: int, prior_ne: np.ndarray | None = None,
+                      params: CurrentEstimatorParams = CurrentEstimatorParams()) -> CurrentEstimator:
+    """The estimator of ``params.model`` for N vehicles."""
+    if params.model == 'trend':
+        from .current_trend import CurrentTrendEstimator
+        return CurrentTrendEstimator(n, prior_ne, params)
+    return CurrentEstimator(n, prior_ne, params)

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .current_estimation import CurrentEstimator, CurrentEstimatorParams
+from .current_estimation import CurrentEstimatorParams, current_estimator
 from .depth_rate import DepthRateFilter, DepthRateParams
 from .features import ObserverFeatures
 from .integration import body_velocity_from_ned
@@ -113,7 +113,7 @@ class DeadReckoning:
         self._steps_per_sample = int(round(ratio))
         self.features = ObserverFeatures(n)
         self.depth_filter = DepthRateFilter(n, depth_rate)
-        self.current = CurrentEstimator(n, prior_current_ne, params.current)
+        self.current = current_estimator(n, prior_current_ne, params.current)
         self.position_ne = (np.zeros((n, 2)) if initial_ne is None else
                             np.broadcast_to(np.asarray(initial_ne, dtype=float), (n, 2)).copy())
         self.depth = np.zeros(n)
@@ -160,7 +160,7 @@ class DeadReckoning:
         v_rel = self.observer.velocity_ne(self.euler)
         if floating.any():
             v_rel[floating] = 0.0
-        self.current_ne = self.current.estimate.copy()
+        self.current_ne = self.current.at(t).copy()
         self.velocity_ne = v_rel + self.current_ne
         self.position_ne = self.position_ne + self.velocity_ne * dt
         self._relative_displacement += v_rel * dt
@@ -209,7 +209,7 @@ class DeadReckoning:
         self._relative_displacement[new] = 0.0
         self.time_since_fix[new] = 0.0
         self.has_fix |= new
-        self.current_ne = self.current.estimate.copy()
+        self.current_ne = self.current.at(t).copy()
 
 
 def model_velocity_error_std(model: VelocityObserverModel, default: float) -> float:

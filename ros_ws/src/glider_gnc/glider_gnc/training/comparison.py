@@ -68,9 +68,12 @@ def evaluation_plans(per_class: int, hours: float, seed: int = 9000, depth_max_m
 
 
 def estimator_params(method: str, model: VelocityObserverModel | None,
-                     estimate_current: bool = True) -> DeadReckoningParams:
-    """The node's default dead-reckoning parameters for ``method``."""
-    return replace(default_params(method, model, TICK_S), estimate_current=estimate_current)
+                     estimate_current: bool = True,
+                     current_model: str = 'constant') -> DeadReckoningParams:
+    """The node's default dead-reckoning parameters for ``method`` (and current model)."""
+    p = default_params(method, model, TICK_S)
+    return replace(p, estimate_current=estimate_current,
+                   current=replace(p.current, model=current_model))
 
 
 class EstimatorBank:
@@ -91,6 +94,9 @@ class EstimatorBank:
                 m = model if method == 'rnn' else None
                 self.estimators[f'{method}_no_current'] = DeadReckoning(
                     n, estimator_params(method, m, estimate_current=False), m)
+            # the current extrapolated with its rate of change (navigation.current_trend)
+            self.estimators['rnn_trend'] = DeadReckoning(
+                n, estimator_params('rnn', model, current_model='trend'), model)
         self.surfacings = SurfacingLog(n)
         self.track_ticks = int(round(track_period_s / TICK_S))
         self.track: dict[str, list[np.ndarray]] = {'t': [], 'truth_ne': [], 'since_fix': [],
