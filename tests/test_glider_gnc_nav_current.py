@@ -195,3 +195,28 @@ def test_trend_model_keeps_a_constant_current_and_a_zero_rate():
 def test_unknown_current_model_is_named():
     with pytest.raises(ValueError, match='model'):
         CurrentEstimatorParams(model='harmonic')
+
+
+def test_auto_model_picks_the_trend_in_a_tide_and_the_constant_in_a_steady_current():
+    from glider_gnc.navigation.current_estimation import current_estimator
+    from glider_gnc.navigation.current_trend import CurrentModelSelector
+    omega = 2.0 * math.pi / (12.42 * 3600.0)
+    rng = np.random.default_rng(3)
+    noise = rng.normal(0.0, 0.003, (8, 2))          # dive-sample errors of a good observer
+
+    params = CurrentEstimatorParams(model='auto', fix_std_m=3.0, velocity_error_std_mps=0.003)
+    tide = current_estimator(1, None, params)
+    assert isinstance(tide, CurrentModelSelector)
+    _dives(tide, lambda t: np.array([0.2 * math.cos(omega * t), 0.2 * math.sin(omega * t)]),
+           [k * 1800.0 for k in range(6)])
+    assert tide.use_trend[0] and tide.dives[0] == 6
+    np.testing.assert_array_equal(tide.at(12000.0), tide.trend.at(12000.0))
+    # a steady current seen through noisy dive samples: the trend only adds the noise's slope
+    steady = current_estimator(1, None, params)
+    for k in range(8):
+        t1 = k * 1800.0 + 1500.0
+        sample = np.array([0.25, -0.1]) + noise[k]
+        steady.update(t1, np.array([True]), (sample * 1500.0)[None, :], np.zeros((1, 2)),
+                      np.array([1500.0]))
+    assert not steady.use_trend[0]
+    np.testing.assert_array_equal(steady.at(20000.0), steady.constant.at(20000.0))

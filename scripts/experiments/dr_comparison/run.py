@@ -27,7 +27,8 @@ METHOD_STYLE = {'slocum': ('Slocum (Alg. 1)', 'tab:red'), 'rnn': ('RNN (Alg. 2)'
                 'oracle': ('oracle (true v_r)', 'tab:green'),
                 'slocum_no_current': ('Slocum, no current est.', 'salmon'),
                 'rnn_no_current': ('RNN, no current est.', 'lightblue'),
-                'rnn_trend': ('RNN, current + trend', 'tab:purple')}
+                'rnn_trend': ('RNN, current + trend', 'tab:purple'),
+                'rnn_auto': ('RNN, current model chosen', 'tab:orange')}
 
 
 def parse_args(argv):

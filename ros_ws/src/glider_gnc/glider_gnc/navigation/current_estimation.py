@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 
-CURRENT_MODELS = ('constant', 'trend')
+CURRENT_MODELS = ('constant', 'trend', 'auto')
 
 
 @dataclass(frozen=True)
@@ -34,8 +34,9 @@ class CurrentEstimatorParams:
     gaps are not dives and give no current sample (s); max_current_mps: larger samples are
     rejected as outliers (m/s).
 
-    model: 'constant' (the current is held over a dive) or 'trend' (current and its rate of
-    change, extrapolated; ``current_trend``); trend_prior_mps_per_h: 1-sigma prior of the rate
+    model: 'constant' (the current is held over a dive), 'trend' (current and its rate of
+    change, extrapolated; ``current_trend``) or 'auto' (both; per vehicle the one that predicted
+    the recent dives better); trend_prior_mps_per_h: 1-sigma prior of the rate
     (m/s per hour; an M2 tide of amplitude A turns at up to 0.51 A per hour);
     trend_random_walk_mps_per_h_per_sqrt_h: how fast the rate itself may change."""
 
@@ -139,4 +140,7 @@ def current_estimator(n: int, prior_ne: np.ndarray | None = None,
     if params.model == 'trend':
         from .current_trend import CurrentTrendEstimator
         return CurrentTrendEstimator(n, prior_ne, params)
+    if params.model == 'auto':
+        from .current_trend import CurrentModelSelector
+        return CurrentModelSelector(n, prior_ne, params)
     return CurrentEstimator(n, prior_ne, params)

@@ -88,3 +88,57 @@ class CurrentTrendEstimator(CurrentEstimator):
         self.dives[i] += 1
         self.last_sample[i] = sample[i]
         return ok
+
+
+class CurrentModelSelector:
+    """``model = 'auto'``: the constant and the trend estimator side by side on the same dive
+    samples; per vehicle the dead reckoning uses the one whose predictions of the recent dive
+    samples were better (an exponentially weighted mean of the squared prediction error, weight
+    ``SCORE_MEMORY`` on the past). The trend is only chosen once it has seen three dives (the
+    rate needs two to show, the third to be tested)."""
+
+    SCORE_MEMORY = 0.5
+
+    def __init__(self, n: int, prior_ne: np.ndarray | None, params: CurrentEstimatorParams) -> None:
+        self.params = params
+        self.constant = CurrentEstimator(n, prior_ne, params)
+        self.trend = CurrentTrendEstimator(n, prior_ne, params)
+        self.score = np.zeros((n, 2))          # [constant, trend], (m/s)^2
+        self.use_trend = np.zeros(n, dtype=bool)
+
+    @property
+    def estimate(self) -> np.ndarray:
+        return np.where(self.use_trend[:, None], self.trend.estimate, self.constant.estimate)
+
+    @property
+    def dives(self) -> np.ndarray:
+        return self.constant.dives
+
+    def at(self, t: float) -> np.ndarray:
+        """The chosen model's current (N, 2) m/s at time t (s)."""
+        return np.where(self.use_trend[:, None], self.trend.at(t), self.constant.at(t))
+
+    def variance_at(self, t: float) -> np.ndarray:
+        return np.where(self.use_trend, self.trend.variance_at(t), self.constant.variance_at(t))
+
+    def update(self, t: float, mask: np.ndarray, fix_displacement: np.ndarray,
+               relative_displacement: np.ndarray, interval_s: np.ndarray) -> np.ndarray:
+        """Score both models on the new dive sample (their predictions for mid-dive, before
+        learning from it), then update both."""
+        sample, ok, interval = self.constant.samples(mask, fix_displacement,
+                                                     relative_displacement, interval_s)
+        if ok.any():
+            i = np.flatnonzero(ok)
+            t_mid = t - 0.5 * interval[i]
+            c_pred = self.constant.estimate[i]
+            t_pred = self.trend.estimate[i] + self.trend.rate[i] * np.where(
+                np.isfinite(self.trend.t_ref[i]), t_mid - self.trend.t_ref[i], 0.0)[:, None]
+            err = np.column_stack([np.sum((sample[i] - c_pred) ** 2, axis=1),
+                                   np.sum((sample[i] - t_pred) ** 2, axis=1)])
+            first = self.constant.dives[i] == 0
+            a = self.SCORE_MEMORY
+            self.score[i] = np.where(first[:, None], 0.0, a * self.score[i] + (1.0 - a) * err)
+        self.constant.update(t, mask, fix_displacement, relative_displacement, interval_s)
+        self.trend.update(t, mask, fix_displacement, relative_displacement, interval_s)
+        self.use_trend = (self.trend.dives >= 3) & (self.score[:, 1] < self.score[:, 0])
+        return ok

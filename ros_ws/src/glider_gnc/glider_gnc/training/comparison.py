@@ -97,6 +97,8 @@ class EstimatorBank:
             # the current extrapolated with its rate of change (navigation.current_trend)
             self.estimators['rnn_trend'] = DeadReckoning(
                 n, estimator_params('rnn', model, current_model='trend'), model)
+            self.estimators['rnn_auto'] = DeadReckoning(
+                n, estimator_params('rnn', model, current_model='auto'), model)
         self.surfacings = SurfacingLog(n)
         self.track_ticks = int(round(track_period_s / TICK_S))
         self.track: dict[str, list[np.ndarray]] = {'t': [], 'truth_ne': [], 'since_fix': [],
