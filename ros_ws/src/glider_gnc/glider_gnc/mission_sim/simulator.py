@@ -84,8 +84,7 @@ def navigation_params(method: str, model, schedule: Schedule,
     """The dead-reckoning parameters the navigation node uses by default (the same function),
     with the mission's current model."""
     p = default_params(method, model, 1.0 / schedule.imu_hz)
-    return p if current_model == p.current.model else replace(
-        p, current=replace(p.current, model=current_model))
+    return replace(p, current=replace(p.current, model=current_model))
 
 
 @dataclass

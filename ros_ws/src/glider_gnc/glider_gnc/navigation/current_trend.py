@@ -44,6 +44,12 @@ class CurrentTrendEstimator(CurrentEstimator):
         """c(t) = c + c_dot (t - t_ref) (N, 2) m/s (the prior before the first dive)."""
         return self.estimate + self.rate * self._age(t)[:, None]
 
+    def predict_rows(self, i: np.ndarray, t_mid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(propagation time d (M,) s, predicted current (M, 2) m/s) of rows i at times t_mid
+        (d = 0 for a row not updated yet: its prior)."""
+        d = np.where(np.isfinite(self.t_ref[i]), t_mid - self.t_ref[i], 0.0)
+        return d, self.estimate[i] + self.rate[i] * d[:, None]
+
     def _predicted_cov(self, p: np.ndarray, d: np.ndarray) -> np.ndarray:
         """Covariance (M, 2, 2) of (c, c_dot) rows ``p`` propagated over d (M,) s."""
         q_c, q_r = self.params.process_noise, self._q_rate
@@ -68,8 +74,7 @@ class CurrentTrendEstimator(CurrentEstimator):
             return ok
         i = np.flatnonzero(ok)
         t_mid = t - 0.5 * interval[i]
-        d = np.where(np.isfinite(self.t_ref[i]), t_mid - self.t_ref[i], 0.0)
-        c_pred = self.estimate[i] + self.rate[i] * d[:, None]
+        d, c_pred = self.predict_rows(i, t_mid)
         cov = self._predicted_cov(self.cov[i], d)
         s = cov[:, 0, 0] + self.sample_variance(interval[i])
         k_c, k_r = cov[:, 0, 0] / s, cov[:, 1, 0] / s
@@ -129,10 +134,8 @@ class CurrentModelSelector:
                                                      relative_displacement, interval_s)
         if ok.any():
             i = np.flatnonzero(ok)
-            t_mid = t - 0.5 * interval[i]
             c_pred = self.constant.estimate[i]
-            t_pred = self.trend.estimate[i] + self.trend.rate[i] * np.where(
-                np.isfinite(self.trend.t_ref[i]), t_mid - self.trend.t_ref[i], 0.0)[:, None]
+            _, t_pred = self.trend.predict_rows(i, t - 0.5 * interval[i])
             err = np.column_stack([np.sum((sample[i] - c_pred) ** 2, axis=1),
                                    np.sum((sample[i] - t_pred) ** 2, axis=1)])
             first = self.constant.dives[i] == 0
