@@ -88,17 +88,34 @@ def rss_by_process(pid: int) -> dict[str, float]:
     return out
 
 
+_FINISHED = re.compile(r'run finished: ([\d.]+) s sim in ([\d.]+) s wall \(([\d.]+)x real time\)')
+
+
+def _summary_from_log(text: str) -> dict:
+    """sim_s, wall_s, rtf from the run script's last line (a run without a bag)."""
+    m = _FINISHED.search(text)
+    if m is None:
+        raise RuntimeError(f'no "run finished" line in the run\'s output: {text[-800:]}')
+    return {'sim_s': float(m.group(1)), 'wall_s': float(m.group(2)), 'rtf': float(m.group(3))}
+
+
 def run_mission(config: Path, layout: str, domain_id: int, work: Path, tag: str,
-                sample_rss_s: float = 0.0) -> dict:
-    """One run; returns its figures (and the RSS samples [(t_s, {process: MB})] if asked)."""
+                sample_rss_s: float = 0.0, extra_args: tuple[str, ...] = (),
+                record: bool = True, pythonpath: str = '') -> dict:
+    """One run; returns its figures (and the RSS samples [(t_s, {process: MB})] if asked).
+    extra_args go to the run script; pythonpath is put before the inherited PYTHONPATH."""
     bag = work / f'bag-{tag}'
     cmd = [sys.executable, str(REPO / 'scripts' / 'run_mission.py'), '--config', str(config),
-           '--processes', layout, '--domain-id', str(domain_id), '--record', str(bag)]
+           '--processes', layout, '--domain-id', str(domain_id),
+           *(['--record', str(bag)] if record else ['--no-record']), *extra_args]
+    env = ros_env()
+    if pythonpath:
+        env['PYTHONPATH'] = os.pathsep.join(p for p in (pythonpath, env.get('PYTHONPATH', '')) if p)
     lines: list[tuple[float, str]] = []
     samples: list[tuple[float, dict[str, float]]] = []
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     launched = time.time()
-    proc = subprocess.Popen(cmd, env=ros_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             text=True, cwd=REPO)
 
     def read() -> None:
@@ -117,9 +134,9 @@ def run_mission(config: Path, layout: str, domain_id: int, work: Path, tag: str,
     cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     text = ''.join(line for _, line in lines)
     summary_path = bag / 'summary.json'
-    if proc.returncode != 0 or not summary_path.is_file():
+    if proc.returncode != 0 or (record and not summary_path.is_file()):
         raise RuntimeError(f'{layout} run failed (exit {proc.returncode}): {text[-1500:]}')
-    summary = json.loads(summary_path.read_text())
+    summary = json.loads(summary_path.read_text()) if record else _summary_from_log(text)
     start = next((float(m.group(1)) for _, line in lines if (m := _START.search(line))), None)
     progress = [t for t, line in lines if _PROGRESS.search(line)]
     ticking_end = progress[-1] if progress else ended

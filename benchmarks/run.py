@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -31,26 +30,12 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 
+import graph_floor  # noqa: E402
 import machine  # noqa: E402
 import mission_bench as mb  # noqa: E402
+from table import format_table, median, row, sim_text  # noqa: E402
 
-ITEMS = ('plant', 'mission', 'sweep', 'dr', 'recorder', 'memory')
-
-
-def row(what: str, value: float | None, unit: str, target: str = '', met: bool | None = None,
-        note: str = '', fmt: str = '.1f') -> dict:
-    """One line of the table (met None: no target)."""
-    return {'what': what, 'value': value, 'unit': unit, 'target': target, 'met': met,
-            'note': note, 'fmt': fmt}
-
-
-def median(values: list[float]) -> float:
-    return statistics.median(values)
-
-
-def sim_text(duration_s: float) -> str:
-    """'600 s' or '2 h' of sim time."""
-    return f'{duration_s / 3600:g} h' if duration_s >= 3600 else f'{duration_s:g} s'
+ITEMS = ('plant', 'mission', 'floor', 'sweep', 'dr', 'recorder', 'memory')
 
 
 # --- items ------------------------------------------------------------------------------------
@@ -178,23 +163,9 @@ def bench_memory(quick: bool, work: Path) -> tuple[list[dict], dict]:
     return rows, raw
 
 
-BENCHES = {'plant': bench_plant, 'mission': bench_mission, 'sweep': bench_sweep, 'dr': bench_dr,
+BENCHES = {'plant': bench_plant, 'mission': bench_mission, 'floor': graph_floor.bench_floor,
+           'sweep': bench_sweep, 'dr': bench_dr,
            'recorder': bench_recorder, 'memory': bench_memory}
-
-
-# --- output ---------------------------------------------------------------------------------
-def format_table(rows: list[dict], info: dict, quick: bool) -> str:
-    lines = [f'machine: {machine.summary_line(info)}',
-             f'mode: {"quick" if quick else "full"}; each figure the median of several runs', '']
-    head = ('benchmark', 'value', 'unit', 'target', 'status')
-    width = max(len(r['what']) for r in rows) if rows else 20
-    lines.append(f'{head[0]:<{width}}  {head[1]:>10}  {head[2]:<15} {head[3]:<28} {head[4]}')
-    for r in rows:
-        value = '-' if r['value'] is None else format(r['value'], r['fmt'])
-        status = '' if r['met'] is None else ('met' if r['met'] else 'MISSED')
-        lines.append(f'{r["what"]:<{width}}  {value:>10}  {r["unit"]:<15} {r["target"]:<28} {status}'
-                     + (f'   {r["note"]}' if r['note'] else ''))
-    return '\n'.join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:

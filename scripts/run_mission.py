@@ -5,6 +5,7 @@
     scripts/run_mission.py --config my_mission.yaml --rtf 1
     scripts/run_mission.py --processes per-node --record runs/test1
     scripts/run_mission.py --ros-args --params-file my_gains.yaml   # override node parameters
+    PYTHONPATH=my_dir scripts/run_mission.py --node guidance=my_guidance:MyGuidance   # your own node
 
 Exit codes: 0 finished, 1 the run failed (a node died or stalled), 2 bad configuration,
 130/143 interrupted by SIGINT/SIGTERM (the bag is complete up to that moment).
@@ -46,6 +47,9 @@ def parse_args(argv: list[str]) -> tuple[argparse.Namespace, list[str]]:
     p.add_argument('--network', action='store_true',
                    help='open DDS discovery beyond this machine (default: localhost only)')
     p.add_argument('--quiet', action='store_true', help='no progress bar')
+    p.add_argument('--node', action='append', default=[], metavar='NAME=module:Class',
+                   help='run node NAME of the mission with your own class (its module importable, '
+                        'the node keeps its name and parameters; repeatable)')
     return p.parse_args(argv), ros_args
 
 
@@ -72,6 +76,12 @@ def main(argv: list[str] | None = None) -> int:
     if ros_args and ros_args[-1] == '--params-file':
         print('error: --params-file (nothing): file does not exist', file=sys.stderr)
         return 2
+    from glider_msgs_py.node_set import replace_nodes
+    try:
+        replace_nodes(mc.node_names(cfg), args.node)
+    except ValueError as exc:
+        print(f'error: {exc}', file=sys.stderr)
+        return 2
     problems = _preflight(cfg, args, ros_args)
     if problems:
         print('configuration error (nothing was started):', file=sys.stderr)
@@ -92,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
                                 stall_timeout_s=args.stall_timeout, record=record)
     params_file = work / 'params.yaml'
     params_file.write_text(mc.params_file_text(params))
-    names = mc.node_names(cfg, record=record)
+    names = replace_nodes(mc.node_names(cfg, record=record), args.node)
 
     from glider_msgs_py.supervisor import run_node_set
 
@@ -123,6 +133,7 @@ def _preflight(cfg: dict, args: argparse.Namespace, ros_args: list[str]) -> list
     from glider_msgs_py import mission_config as mc
     from glider_msgs_py import preflight
     from glider_msgs_py.env import apply_ros_env
+    from glider_msgs_py.node_set import replace_nodes
     from glider_msgs_py.topics import CLOCK
 
     names = mc.node_names(cfg, record=True)
@@ -135,7 +146,7 @@ def _preflight(cfg: dict, args: argparse.Namespace, ros_args: list[str]) -> list
         generated = Path(tmp) / 'params.yaml'
         generated.write_text(mc.params_file_text(mc.node_parameters(cfg, record=False)))
         return preflight.construction_problems(
-            mc.node_names(cfg, record=False), ['--ros-args', '--params-file', str(generated), *ros_args],
+            replace_nodes(mc.node_names(cfg, record=False), args.node), ['--ros-args', '--params-file', str(generated), *ros_args],
             int(os.environ.get('ROS_DOMAIN_ID', '0')))
 
 

@@ -55,6 +55,11 @@ MORE = [
      {'imu_sensor': {'ros__parameters': {'faults.gaps_s': [50.0, 10.0]}}}, "imu_sensor: parameter 'faults.gaps_s'"),
     ('params file bad method', {}, [], {'dead_reckoning': {'ros__parameters': {'method': 'gps'}}},
      "parameter method: 'gps' is not one of"),
+    ('own node for an unknown node', {}, ['--node', 'gudance=glider_gnc.guidance_node:GuidanceNode'], None,
+     "'gudance' is not a node of this mission"),
+    ('own node class not there', {}, ['--node', 'guidance=glider_gnc.guidance_node:NoSuchNode'], None,
+     'cannot import glider_gnc.guidance_node:NoSuchNode'),
+    ('own node without a class', {}, ['--node', 'guidance'], None, 'expected NAME=module:Class'),
 ]
 
 

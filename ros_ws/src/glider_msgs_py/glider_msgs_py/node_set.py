@@ -55,3 +55,27 @@ def node_class(spec: str):
     _, path = split_spec(spec)
     module, _, cls = path.partition(':')
     return getattr(importlib.import_module(module), cls)
+
+
+def replace_nodes(names: list[str], specs: list[str]) -> list[str]:
+    """``names`` with each ``'name=module:Class'`` of ``specs`` put in place of its node: the
+    node keeps its name and parameters, the class is the user's. ValueError, naming the spec,
+    for a spec without ``=``, a name not in the set, or a class that cannot be imported."""
+    out = list(names)
+    plain = [split_spec(n)[0] for n in names]
+    for spec in specs:
+        name, _, path = spec.partition('=')
+        module, _, cls = path.partition(':')
+        if not name or not module or not cls:
+            raise ValueError(f'--node {spec!r}: expected NAME=module:Class')
+        if name not in plain:
+            raise ValueError(f'--node {spec!r}: {name!r} is not a node of this mission '
+                             f'(its nodes: {", ".join(plain)})')
+        try:
+            found = node_class(spec)
+        except (ImportError, AttributeError) as exc:
+            raise ValueError(f'--node {spec!r}: cannot import {path}: {exc}') from None
+        if not isinstance(found, type):
+            raise ValueError(f'--node {spec!r}: {path} is not a class')
+        out[plain.index(name)] = spec
+    return out
