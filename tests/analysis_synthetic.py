@@ -50,7 +50,7 @@ def odometry(t_ns: int, ned, psi: float, frame='map', child='glider/base_link'):
 
 def navsatfix(t_ns: int, ned, datum: Datum | None):
     st = T['sensor_msgs/msg/NavSatStatus'](status=-1 if ned is None else 0, service=1)
-    lat = lon = alt = 0.0
+    lat = lon = alt = math.nan   # no fix: no position (convert.navsatfix_msg)
     if ned is not None:
         lat, lon, alt = (float(v) for v in ned_to_geodetic(np.asarray(ned, dtype=float), datum))
     return T['sensor_msgs/msg/NavSatFix'](header=_header(t_ns, 'glider/base_link'), status=st,

@@ -150,3 +150,22 @@ def test_an_aborted_mission_stops_following_like_a_finished_one():
     states = state_at(t, trs)
     assert list(states) == ['DIVING', 'SURFACING', 'SURFACING', 'ABORTED', 'ABORTED']
     assert list(~np.isin(states, ENDED)) == [True, True, True, False, False]
+
+
+def test_gps_series_ignores_no_fix_messages_and_claimed_fixes_without_coordinates():
+    from glider_msgs_py import convert
+    from glider_msgs_py.analysis.series import gps_fixes
+    from glider_msgs_py.geodesy import Datum
+    from glider_msgs_py.stamps import set_stamp
+
+    datum = Datum(59.9, 10.7)
+    msgs = [convert.navsatfix_msg(None, datum), convert.navsatfix_msg([30.0, -20.0, 0.0], datum, 2.5, 5.0),
+            convert.navsatfix_msg([30.0, -20.0, 0.0], datum, 2.5, 5.0)]
+    msgs[2].latitude = math.nan                    # claims a fix without a latitude
+    for k, m in enumerate(msgs):
+        set_stamp(m, k * 10 ** 9)
+    assert math.isnan(msgs[0].latitude)            # no fix: NaN position, not (0, 0)
+    g = gps_fixes([(k * 10 ** 9, m) for k, m in enumerate(msgs)], datum)
+    assert g.valid.tolist() == [False, True, False]
+    assert np.allclose(g.ned[1], [30.0, -20.0, 0.0], atol=1e-6)
+    assert np.isnan(g.ned[[0, 2]]).all()

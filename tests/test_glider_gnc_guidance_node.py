@@ -233,3 +233,18 @@ def test_an_aborted_status_is_read_and_a_malformed_one_counted(ros_context):
         assert ref[4] == 1.0 and node.diagnostic_values()['state'] == 'ABORTED'
     finally:
         node.destroy_node()
+
+
+def test_a_no_fix_message_is_no_fix_without_a_warning_and_a_nan_claimed_fix_is_counted(ros_context):
+    node = GuidanceNode(context=ros_context, parameter_overrides=[
+        Parameter('waypoints_north_m', value=[0.0, 500.0]), Parameter('waypoints_east_m', value=[0.0, 0.0])])
+    try:
+        none = convert.navsatfix_msg(None, DATUM)
+        assert math.isnan(none.latitude) and not node._has_fix(none)
+        assert node.counters['rejected.glider_gps'] == 0
+        assert node._has_fix(convert.navsatfix_msg([10.0, 0.0, 0.0], DATUM, 3.0))
+        bad = convert.navsatfix_msg([10.0, 0.0, 0.0], DATUM, 3.0)
+        bad.latitude = math.nan
+        assert not node._has_fix(bad) and node.counters['rejected.glider_gps'] == 1
+    finally:
+        node.destroy_node()

@@ -279,3 +279,22 @@ def test_current_model_parameter_selects_the_trend_estimator(ros_context):
     with pytest.raises(ValueError, match='model'):
         DeadReckoningNode(context=ros_context, parameter_overrides=[
             Parameter('method', value='slocum'), Parameter('current_model', value='harmonic')])
+
+
+def test_a_no_fix_message_is_ignored_quietly_and_a_nan_claimed_fix_is_rejected(ros_context):
+    """NO_FIX carries NaN coordinates (no position): not a fix and not a fault; a message that
+    claims a fix with a NaN coordinate is rejected and counted."""
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[Parameter('method', value='slocum')])
+    try:
+        none = convert.navsatfix_msg(None, DATUM)
+        assert math.isnan(none.latitude) and node._new_fix(0, none) is None
+        assert node.counters['rejected.glider_gps'] == 0
+        good = convert.navsatfix_msg([120.0, -40.0, 0.0], DATUM, 2.0, 3.0)
+        assert np.allclose(node._new_fix(0, good), [120.0, -40.0], atol=1e-6)
+        for field in ('latitude', 'longitude', 'altitude'):
+            bad = convert.navsatfix_msg([120.0, -40.0, 0.0], DATUM, 2.0, 3.0)
+            setattr(bad, field, math.nan)
+            assert node._new_fix(0, bad) is None, field
+        assert node.counters['rejected.glider_gps'] == 3
+    finally:
+        node.destroy_node()

@@ -247,3 +247,29 @@ def test_types_without_rosidl_come_from_the_rosbags_store():
     assert back.transforms[0].transform.rotation.w == 1.0
     assert bytes(TYPESTORE.serialize_cdr(back, 'tf2_msgs/msg/TFMessage')) == data
     assert tf.decode(data) == msg and isinstance(msg, LightMessage)
+
+
+def test_a_no_fix_navsatfix_keeps_its_nan_coordinates_through_every_codec():
+    """NO_FIX is sent with NaN latitude/longitude/altitude (convert.navsatfix_msg): the light
+    codec, rclpy and rosbags agree on the bytes and all read NaN back (not 0, 0)."""
+    import math
+    import struct
+
+    from glider_msgs_py import convert
+    from glider_msgs_py.geodesy import Datum
+
+    type_name = 'sensor_msgs/msg/NavSatFix'
+    light = convert.navsatfix_msg(None, Datum(59.9, 10.7))
+    ros = rosidl_class(type_name)(status=rosidl_class('sensor_msgs/msg/NavSatStatus')(status=-1, service=1),
+                                  latitude=math.nan, longitude=math.nan, altitude=math.nan)
+    mine = codec_for(type_name).encode(light)
+    assert mine == codec_for(type_name).encode(ros)
+    assert struct.pack('<d', math.nan) in mine
+    theirs = serialize_message(ros)
+    for back in (codec_for(type_name).decode(mine), codec_for(type_name).lazy(mine),
+                 codec_for(type_name).decode(theirs), deserialize_message(mine, rosidl_class(type_name)),
+                 TYPESTORE.deserialize_cdr(mine, type_name)):
+        assert back.status.status == -1 and back.position_covariance_type == 0
+        assert all(math.isnan(v) for v in (back.latitude, back.longitude, back.altitude))
+    rb = TYPESTORE.deserialize_cdr(mine, type_name)
+    assert bytes(TYPESTORE.serialize_cdr(rb, type_name)) == mine

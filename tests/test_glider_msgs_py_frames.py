@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from sensor_msgs.msg import NavSatFix, NavSatStatus
 
 from glider_msgs_py import convert, frames
 from glider_msgs_py.geodesy import Datum
@@ -79,6 +80,14 @@ def test_navsatfix_round_trip_and_no_fix():
     assert np.allclose(convert.navsatfix_to_ned(m, datum), [1500.0, -250.0, 0.0], atol=1e-6)
     none = convert.navsatfix_msg(None, datum)
     assert convert.navsatfix_to_ned(none, datum) is None
+    # no fake position at (0, 0): NaN coordinates (Foxglove's Map skips them), unknown covariance
+    assert none.status.status == NavSatStatus.STATUS_NO_FIX
+    assert all(math.isnan(v) for v in (none.latitude, none.longitude, none.altitude))
+    assert none.position_covariance_type == NavSatFix.COVARIANCE_TYPE_UNKNOWN
+    # a message that claims a fix with a NaN coordinate gives no position either
+    bad = convert.navsatfix_msg([1500.0, -250.0, 0.0], datum, 3.0)
+    bad.longitude = math.nan
+    assert convert.navsatfix_to_ned(bad, datum) is None
 
 
 def test_position_fix_invalid_marker():

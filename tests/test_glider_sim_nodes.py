@@ -8,7 +8,7 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import NavSatStatus
+from sensor_msgs.msg import NavSatFix, NavSatStatus
 
 from glider_msgs_py import convert, qos, topics
 from glider_msgs_py.clock_node import ClockOwner
@@ -167,7 +167,10 @@ def test_plant_and_sensor_nodes_in_the_lockstep(ros_context):
     assert np.all(status[:4] == NavSatStatus.STATUS_NO_FIX) and np.all(status[4:12] == NavSatStatus.STATUS_FIX)
     fixes = [convert.navsatfix_to_ned(msg, datum) for msg in m['glider_gps'][4:12]]
     assert all(np.linalg.norm(f[:2] - truth[10 * (4 + i), 0:2]) < 15.0 for i, f in enumerate(fixes))
-    assert status[-1] == NavSatStatus.STATUS_NO_FIX and m['glider_gps'][-1].latitude == 0.0
+    assert status[-1] == NavSatStatus.STATUS_NO_FIX
+    for msg in m['glider_gps'][:4] + m['glider_gps'][-1:]:   # no fake position at (0, 0)
+        assert all(math.isnan(v) for v in (msg.latitude, msg.longitude, msg.altitude))
+        assert msg.position_covariance_type == NavSatFix.COVARIANCE_TYPE_UNKNOWN
 
     # DVL: no ping at the surface, water-relative velocity below
     dvl = m['glider_dvl']

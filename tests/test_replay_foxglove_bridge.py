@@ -21,7 +21,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
 from analysis_synthetic import TS, odometry, path_msg, point_stamped
-from glider_msgs_py import foxglove_layout
+from glider_msgs_py import convert, foxglove_layout
 from glider_msgs_py.foxglove_view import (GLIDER_STATE, GLIDER_TRUTH_FIX, TF, LiveView,
                                           LiveViewParams)
 from glider_msgs_py.geodesy import Datum, geodetic_to_ned
@@ -29,6 +29,7 @@ from glider_msgs_py.topics import BY_NAME
 
 REPO = Path(__file__).resolve().parents[1]
 NS = 10 ** 9
+GPS_TOPIC = '/glider/gps/fix'
 
 
 class FoxgloveClient:
@@ -157,14 +158,18 @@ def test_bridge_binds_loopback_advertises_and_forwards_in_sim_time(ros_context):
         def __init__(self, **kw):
             super().__init__('glider_plant', **kw)
             self.add_output('glider_truth_odom')
-            self.add_step(10.0, self.step, [], ['glider_truth_odom'])
+            self.add_output('glider_gps', rate_hz=1.0)   # submerged: no fix
+            self.add_step(10.0, self.step, [], ['glider_truth_odom', 'glider_gps'])
 
         def step(self, t, inputs):
             m = Odometry()
             m.pose.pose.position.x = t / NS          # east 1 m/s
             m.pose.pose.position.z = -2.0            # 2 m deep
             m.pose.pose.orientation.w = 1.0          # yaw 0 = heading east
-            return {'glider_truth_odom': m}
+            out = {'glider_truth_odom': m}
+            if self.due('glider_gps', t):
+                out['glider_gps'] = convert.navsatfix_msg(None, Datum(59.9, 10.7))
+            return out
 
     bridge = FoxgloveBridgeNode(context=ros_context, parameter_overrides=[Parameter('port', value=0)])
     plant = Plant(context=ros_context)
@@ -175,8 +180,8 @@ def test_bridge_binds_loopback_advertises_and_forwards_in_sim_time(ros_context):
     try:
         assert bridge.host == '127.0.0.1'
         assert _listening_addresses(bridge.port) == ['127.0.0.1']
-        client = FoxgloveClient(bridge.port, {'/glider/truth/odom', TF, GLIDER_STATE})
-        assert _spin_until(ex, lambda: len(client.subscribed) == 3), client.topics().keys()
+        client = FoxgloveClient(bridge.port, {'/glider/truth/odom', TF, GLIDER_STATE, GPS_TOPIC})
+        assert _spin_until(ex, lambda: len(client.subscribed) == 4), client.topics().keys()
         ch = client.topics()['/glider/truth/odom']
         assert ch['encoding'] == 'cdr' and ch['schemaEncoding'] == 'ros2msg'
         assert ch['schemaName'] == 'nav_msgs/msg/Odometry' and 'MSG: std_msgs/Header' in ch['schema']
@@ -190,6 +195,7 @@ def test_bridge_binds_loopback_advertises_and_forwards_in_sim_time(ros_context):
         assert _spin_until(ex, lambda: clock.finished or clock.failure is not None, 60), clock.failure
         assert clock.failure is None
         _spin_until(ex, lambda: len(client.messages.get('/glider/truth/odom', [])) >= 31
+                    and len(client.messages.get(GPS_TOPIC, [])) >= 4
                     and max(client.times or [0]) == 3 * NS, 5)
     finally:
         if client is not None:
@@ -211,6 +217,14 @@ def test_bridge_binds_loopback_advertises_and_forwards_in_sim_time(ros_context):
     assert tf.transforms[0].transform.translation.x == pytest.approx(3.0)
     state = json.loads(client.messages[GLIDER_STATE][-1][1])
     assert state['depth_m'] == pytest.approx(2.0) and state['heading_deg'] == pytest.approx(90.0)
+    # the GPS topic without a fix reaches Foxglove with NaN coordinates, which its Map panel
+    # skips (it draws only finite latitude/longitude), instead of a point at (0, 0)
+    gps = client.messages[GPS_TOPIC]
+    assert [t for t, _ in gps] == [k * NS for k in range(4)]
+    for _, payload in gps:
+        fix = TS.deserialize_cdr(payload, 'sensor_msgs/msg/NavSatFix')
+        assert fix.status.status == -1 and fix.position_covariance_type == 0
+        assert not (math.isfinite(fix.latitude) or math.isfinite(fix.longitude))
 
 
 def test_live_view_derives_transforms_fixes_and_the_true_cross_track():

@@ -8,7 +8,7 @@ import pytest
 from glider_gnc.navigation.depth_gate import DepthGate, DepthGateParams
 from glider_msgs_py import convert
 from glider_msgs_py.fault_spec import FaultSpecError, parse
-from glider_msgs_py.sensor_validity import imu_gap_msg, imu_valid, navsatfix_has_fix
+from glider_msgs_py.sensor_validity import imu_gap_msg, imu_valid, navsatfix_corrupt, navsatfix_has_fix
 from glider_sim.sensors.faults import FaultWindows, PressureSpikes, SpikeParams
 
 
@@ -102,3 +102,20 @@ def test_imu_gap_convention():
     assert imu_valid(convert.imu_msg([0.0] * 3, [0.0] * 3, [0.0] * 3))   # no attitude covariance given
     fix = convert.navsatfix_msg([10.0, 5.0, 0.0], convert.Datum(59.9, 10.7), 2.5, 5.0)
     assert navsatfix_has_fix(fix) and not navsatfix_has_fix(convert.navsatfix_msg(None, convert.Datum(59.9, 10.7)))
+
+
+def test_navsatfix_nan_marks_no_fix_and_is_corrupt_only_in_a_claimed_fix():
+    datum = convert.Datum(59.9, 10.7)
+    none = convert.navsatfix_msg(None, datum)
+    assert math.isnan(none.latitude) and math.isnan(none.longitude) and math.isnan(none.altitude)
+    assert not navsatfix_has_fix(none) and not navsatfix_corrupt(none)     # the mark, not a fault
+    fix = convert.navsatfix_msg([10.0, 5.0, 0.0], datum, 2.5, 5.0)
+    assert navsatfix_has_fix(fix) and not navsatfix_corrupt(fix)
+    for field in ('latitude', 'longitude', 'altitude'):
+        bad = convert.navsatfix_msg([10.0, 5.0, 0.0], datum, 2.5, 5.0)
+        setattr(bad, field, math.nan)
+        assert navsatfix_corrupt(bad), field                               # a claimed fix: reported
+    # the injector's GPS denial (the fault_spec example) is a proper no-fix message
+    denied = convert.navsatfix_msg([10.0, 5.0, 0.0], datum, 2.5, 5.0)
+    parse('glider_gps 0.1 300 status.status=-1 latitude=nan longitude=nan altitude=nan').apply(denied)
+    assert not navsatfix_has_fix(denied) and not navsatfix_corrupt(denied)

@@ -23,6 +23,9 @@ GROUP = '2 bad input at run time'
 ZERO_Q = ('pose.pose.orientation.x=0 pose.pose.orientation.y=0 pose.pose.orientation.z=0 '
           'pose.pose.orientation.w=0')
 IMU_ZERO_Q = 'orientation.x=0 orientation.y=0 orientation.z=0 orientation.w=0'
+# a submerged glider's NO_FIX message has NaN coordinates: claim a fix at the datum first, so
+# that the one bad field is what the receivers have to catch
+GPS_FIX = 'status.status=0 latitude=59.9 longitude=10.7 altitude=0 '
 # (start s, length s, topic key, assignments, receivers that must reject/clip and count it)
 FAULTS = [
     (40, 2, 'glider_actuator_command', 'position[0]=nan', ['glider_plant']),
@@ -37,8 +40,8 @@ FAULTS = [
     (68, 2, 'glider_imu', IMU_ZERO_Q, ['dead_reckoning', 'autopilot']),
     (72, 2, 'glider_pressure', 'fluid_pressure=nan', ['dead_reckoning', 'autopilot']),
     (76, 2, 'glider_pressure', 'fluid_pressure=1e9', ['dead_reckoning', 'autopilot']),
-    (80, 2, 'glider_gps', 'status.status=0 latitude=nan', ['dead_reckoning', 'guidance']),
-    (84, 2, 'glider_gps', 'status.status=0 latitude=95.0', ['dead_reckoning', 'guidance']),
+    (80, 2, 'glider_gps', GPS_FIX + 'latitude=nan', ['dead_reckoning', 'guidance']),
+    (84, 2, 'glider_gps', GPS_FIX + 'latitude=95.0', ['dead_reckoning', 'guidance']),
     (88, 2, 'glider_nav_odom', 'pose.pose.position.x=nan', ['guidance']),
     (92, 2, 'glider_reference', 'position[0]=nan', ['autopilot']),
     (96, 2, 'glider_reference', 'position[1]=3.0', ['autopilot']),
@@ -72,7 +75,7 @@ def fault_name(fault: tuple) -> str:
     sets = fault[3]
     if 'orientation.w=0' in sets:
         return f'{fault[2]} zero quaternion'
-    for enabling in ('status.status=0 ', 'pose.covariance[0]=1.0 '):   # make it a fix first
+    for enabling in (GPS_FIX, 'pose.covariance[0]=1.0 '):   # make it a fix first
         sets = sets.replace(enabling, '')
     return f'{fault[2]} {sets}'
 

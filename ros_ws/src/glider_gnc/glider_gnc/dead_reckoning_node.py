@@ -31,7 +31,7 @@ from glider_msgs_py.geodesy import Datum
 from glider_msgs_py.lockstep import LockstepNode
 from glider_msgs_py.runtime import run_node
 from glider_msgs_py.seawater import depth_from_pressure
-from glider_msgs_py.sensor_validity import imu_valid
+from glider_msgs_py.sensor_validity import imu_valid, navsatfix_corrupt
 from glider_msgs_py.stamps import NS_PER_S, stamp_ns
 
 from .navigation import (CurrentEstimatorParams, DeadReckoning, DeadReckoningParams,
@@ -190,8 +190,7 @@ class DeadReckoningNode(LockstepNode):
     def _new_fix(self, t_ns: int, msg) -> np.ndarray | None:
         if msg is None or stamp_ns(msg) != t_ns:
             return None  # the held fix of an earlier tick
-        if msg.status.status >= 0 and not all(math.isfinite(v) for v in
-                                               (msg.latitude, msg.longitude, msg.altitude)):
+        if navsatfix_corrupt(msg):   # NO_FIX carries NaN coordinates by convention: not counted
             self.warn_input('glider_gps', 'fix with non-finite coordinates rejected')
             return None
         pos = convert.navsatfix_to_ned(msg, self.datum)

@@ -178,11 +178,14 @@ def fluid_pressure_msg(pressure_pa: float, variance_pa2: float = 0.0) -> FluidPr
 # --- NavSatFix ----------------------------------------------------------------------------
 def navsatfix_msg(position_ned: Sequence[float] | None, datum: Datum,
                   horizontal_std_m: float = 0.0, vertical_std_m: float = 0.0) -> NavSatFix:
-    """NavSatFix of a local NED position around ``datum``; None -> status NO_FIX, zeros."""
+    """NavSatFix of a local NED position around ``datum``. None (no fix): status NO_FIX, NaN
+    latitude/longitude/altitude and COVARIANCE_TYPE_UNKNOWN, as GNSS drivers publish it (and the
+    Foxglove Map panel skips a NavSatFix with non-finite coordinates), not a position at 0, 0."""
     m = NavSatFix()
     m.status.service = NavSatStatus.SERVICE_GPS
     if position_ned is None:
         m.status.status = NavSatStatus.STATUS_NO_FIX
+        m.latitude = m.longitude = m.altitude = math.nan
         m.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN
         return m
     lat, lon, alt = ned_to_geodetic(np.asarray(position_ned, dtype=float), datum)

@@ -4,7 +4,7 @@ A spec is one string ``"TOPIC_KEY START_S END_S FIELD=VALUE [FIELD=VALUE ...]"``
 
     glider_imu 100 101 angular_velocity.x=nan
     glider_actuator_command 40 42 position[2]=inf
-    glider_gps 0 300 status.status=-1 latitude=0 longitude=0 altitude=0
+    glider_gps 0 300 status.status=-1 latitude=nan longitude=nan altitude=nan
     usv_acoustic_fix 200 380 pose.covariance[0]=-1
 
 Every message of the topic due in [START_S, END_S) of sim time is replaced by a copy of the

@@ -7,7 +7,10 @@ GPS fix, an acoustic dropout) still sends a message, marked invalid (see ``topic
   covariances = -1 (the sensor_msgs/Imu convention for "no estimate"). Only all three mark a
   gap: a message with just ``orientation_covariance[0] = -1`` is a sample whose attitude
   covariance is not stated (``convert.imu_msg`` without ``euler_cov``) and is used;
-- ``glider_gps`` / ``usv_gps``: status NO_FIX with NaN-free zeros (``convert.navsatfix_msg``);
+- ``glider_gps`` / ``usv_gps``: status NO_FIX with NaN latitude/longitude/altitude (no
+  position, not 0, 0: ``convert.navsatfix_msg``). NaN there is the mark, not a fault: only a
+  message that claims a fix (status >= STATUS_FIX) with non-finite coordinates is corrupt
+  (``navsatfix_corrupt``);
 - ``usv_acoustic_fix`` / ``usv_acoustic_relative``: pose covariance[0] = -1.
 
 The readers take light and rosidl messages alike (duck typing, no message import here).
@@ -44,3 +47,10 @@ def navsatfix_has_fix(msg: Any) -> bool:
     """True for a NavSatFix with a fix (status >= STATUS_FIX) and finite coordinates."""
     return (msg.status.status >= 0 and math.isfinite(msg.latitude)
             and math.isfinite(msg.longitude))
+
+
+def navsatfix_corrupt(msg: Any) -> bool:
+    """True for a NavSatFix that claims a fix (status >= STATUS_FIX) with a non-finite latitude,
+    longitude or altitude; a NO_FIX message (NaN coordinates by convention) is not corrupt."""
+    return msg.status.status >= 0 and not (math.isfinite(msg.latitude) and math.isfinite(msg.longitude)
+                                           and math.isfinite(msg.altitude))

@@ -12,9 +12,9 @@ the rest of the boundary: ``yaw`` is counter-clockwise from east (see ``frames.h
 Lockstep topics (``lockstep=True``) are periodic: the producer publishes exactly one message per
 period, stamped with the sim time of the tick (stamps are multiples of the period, starting at
 0). An absent measurement is still published, marked invalid in the message (NavSatFix
-``status = NO_FIX``; covariance[0] = -1 for the acoustic fixes; element 0 of all three Imu
-covariances = -1 for an IMU gap; see ``sensor_validity``), so consumers and the clock's
-barrier always know what to wait for. Event topics are not part of the barrier.
+``status = NO_FIX`` with NaN coordinates; covariance[0] = -1 for the acoustic fixes; element 0
+of all three Imu covariances = -1 for an IMU gap; see ``sensor_validity``), so consumers and
+the clock's barrier always know what to wait for. Event topics are not part of the barrier.
 """
 from __future__ import annotations
 
@@ -156,7 +156,8 @@ _REGISTRY: tuple[TopicSpec, ...] = (
     _T('glider_gps', '/glider/gps/fix', 'sensor_msgs/msg/NavSatFix', GLIDER_BASE, 'lockstep', 1.0,
        GPS, (DEAD_RECKONING, GUIDANCE, RECORDER),
        'WGS84 fix around the mission datum while at the surface after the time to fix; '
-       'status NO_FIX (and NaN-free zeros) while submerged.', rate_param='rate_hz'),
+       'status NO_FIX with NaN latitude/longitude/altitude (no position) while submerged or '
+       'before the fix.', rate_param='rate_hz'),
     _T('glider_dvl', '/glider/dvl/twist', 'geometry_msgs/msg/TwistWithCovarianceStamped',
        GLIDER_BASE, 'lockstep', 5.0, DVL, (RECORDER,),
        'Water-relative velocity (FLU, Table 3.2), optional: the training reference of the '

@@ -2,9 +2,10 @@
 
 Input (same tick): ``glider_truth_odom``; the antenna is out when the hull breaks the surface
 (``SeawingParams.at_surface`` of the true depth and pitch). Output: ``glider_gps``
-(``NavSatFix`` around the datum; status NO_FIX with zeros while submerged or before the fix)
-at ``rate_hz`` (1 Hz). Parameters: ``seed``, ``rate_hz``, ``datum_lat_deg``, ``datum_lon_deg``,
-``noise_scale`` (0 = exact fixes), ``gps.<field>`` (``GpsParams``), ``faults.no_fix_s``
+(``NavSatFix`` around the datum; status NO_FIX with NaN latitude/longitude/altitude while
+submerged or before the fix) at ``rate_hz`` (1 Hz). Parameters: ``seed``, ``rate_hz``,
+``datum_lat_deg``, ``datum_lon_deg``, ``noise_scale`` (0 = exact fixes), ``gps.<field>``
+(``GpsParams``), ``faults.no_fix_s``
 (injected denial windows [start_s, end_s, ...]: no fix inside them even at the surface, and the
 time to fix starts again after each).
 """
