@@ -38,6 +38,23 @@ def test_rows_of_a_later_run_replace_their_groups_and_keep_the_others(tmp_path):
     assert [(r['case'], r['observed']) for r in rows] == [('b', 'y'), ('a', 'again'), ('c', 'y')]
     text = markdown(rows, {'mode': 'full'})
     assert '1 of 3 cases as expected' in text and 'x\\|y' in text and '**NO**' in text
+    # each group says when its rows were written; a kept group keeps its stamp
+    stamps = json.loads((tmp_path / 'results.json').read_text())['meta']['groups']
+    assert set(stamps) == {'1 g', '2 g', '3 g'} and all(v['written'] for v in stamps.values())
+    assert (tmp_path / 'results.md').read_text().count('Rows written ') == 3
+
+
+def test_rows_kept_from_a_file_without_stamps_are_marked(tmp_path):
+    (tmp_path / 'results.json').write_text(json.dumps(
+        {'meta': {'mode': 'full', 'written': '2026-01-01 00:00:00'},
+         'rows': [{'group': '5 g', 'case': 'long', 'expected': 'x', 'observed': 'y', 'data_lost': '-',
+                   'passed': True, 'figures': {}}]}))
+    save(tmp_path, [Row('3 g', 'c', 'x', 'y', '-', True)], {'mode': 'full'})
+    stamps = json.loads((tmp_path / 'results.json').read_text())['meta']['groups']
+    assert stamps['5 g'] == {'mode': 'full', 'written': None, 'file_written': '2026-01-01 00:00:00'}
+    md = (tmp_path / 'results.md').read_text()
+    assert 'Rows kept from an earlier run (in the results written 2026-01-01 00:00:00, mode full).' in md
+    assert md.count('Rows written ') == 1
 
 
 def test_bad_options_exit_2(tmp_path):

@@ -14,7 +14,8 @@ Two missions in one process, recorded:
   (``gps_sensor`` ``faults.no_fix_s``) with the guidance waiting 40 s for one
   (``fix_timeout_s``), then an IMU gap of 120 s from 120 s. Expected: the glider dives on
   without a fix (WARN), the navigation's position std grows while it has none, and 60 s into
-  the gap the autopilot aborts to the surface (ERROR) and the glider surfaces.
+  the gap the autopilot aborts to the surface (ERROR), the guidance ends the mission at its next
+  tick (ABORTED, ERROR; nothing after it) and the glider surfaces.
 """
 from __future__ import annotations
 
@@ -38,6 +39,7 @@ FIX_TIMEOUT_S = 40.0
 ABORT_GAP_S = (120.0, 240.0)
 ABORT_S = 450.0
 DEPTH_LIMIT_M = 65.0
+LEVELS = {0: 'OK', 1: 'WARN', 2: 'ERROR'}
 
 
 def run_coast(tmp: Path, domain_id: int) -> GraphRun:
@@ -180,7 +182,10 @@ def abort_rows(fig: dict[str, Any]) -> list[Row]:
     grew = bool(stds) and bool(without_fix) and max(without_fix) > stds[0][1]
     ab = fig['aborts']
     abort_t = ABORT_GAP_S[0] + 60.0
-    abort_ok = (len(ab) == 1 and ab[0][1] == 2 and abs(ab[0][0] - abort_t) <= 1.0
+    ended = [t for t in tr if '-> ABORTED' in t[2]]
+    ended_ok = (len(ended) == 1 and ended[0][1] == 2 and tr[-1] == ended[0] and bool(ab)
+                and 0.0 < ended[0][0] - ab[0][0] <= 1.0)
+    abort_ok = (len(ab) == 1 and ab[0][1] == 2 and abs(ab[0][0] - abort_t) <= 1.0 and ended_ok
                 and fig['final_depth_m'] < 1.5 and fig['max_depth_m'] <= DEPTH_LIMIT_M)
     return [
         Row(GROUP, 'GPS without fix for a whole surfacing', f'guidance waits fix_timeout_s '
@@ -189,9 +194,13 @@ def abort_rows(fig: dict[str, Any]) -> list[Row]:
             f'{nofix[0][0] if nofix else "-"} s; DR position std {stds[0][1] if stds else "?"} m at '
             f'the start -> {max(without_fix) if without_fix else "?"} m without a fix', 'the fix of the first surfacing', nofix_ok and grew, fig),
         Row(GROUP, 'IMU gap 120 s -> abort', f'autopilot aborts to the surface {abort_t - ABORT_GAP_S[0]:.0f} s '
-            'into the gap (ERROR), glider surfaces and stays there',
-            f'{ab[0][2] if ab else "no abort"} at {ab[0][0] if ab else "-"} s; final depth '
-            f'{fig["final_depth_m"]} m (max after the abort {fig["max_depth_after_abort_m"]} m)',
+            'into the gap (ERROR); the guidance ends the mission at its next tick (ABORTED, ERROR, '
+            'the last transition); glider surfaces and stays there',
+            f'{ab[0][2] if ab else "no abort"} at {ab[0][0] if ab else "-"} s; guidance: '
+            + (f'{ended[0][2].split(":")[0]} ({LEVELS.get(ended[0][1], ended[0][1])}) at {ended[0][0]} s, '
+               f'{"its last transition" if tr[-1] == ended[0] else "NOT its last transition"}'
+               if ended else 'no ABORTED transition')
+            + f'; final depth {fig["final_depth_m"]} m (max after the abort {fig["max_depth_after_abort_m"]} m)',
             'the rest of the mission (by the rule)', abort_ok, fig)]
 
 

@@ -3,7 +3,9 @@
 Rows are kept in ``results.json`` (``{'rows': [...], 'meta': {...}}``) and rendered to
 ``results.md``. A run of some groups replaces every row of those groups and keeps the other
 groups' rows, so the long run and the rest of the matrix can be run separately into the same
-directory.
+directory. ``meta['groups']`` says when and in which mode each group's rows were written (a
+group kept from a file without that record: ``written`` None, ``file_written`` the time of
+that file); results.md shows it under each group's heading.
 """
 from __future__ import annotations
 
@@ -33,12 +35,14 @@ class Row:
     figures: dict[str, Any] = field(default_factory=dict)
 
 
+def _load(out: Path) -> dict:
+    path = out / 'results.json'
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
 def load_rows(out: Path) -> list[dict]:
     """Rows already in ``out/results.json`` ([] if none)."""
-    path = out / 'results.json'
-    if not path.is_file():
-        return []
-    return list(json.loads(path.read_text()).get('rows', []))
+    return list(_load(out).get('rows', []))
 
 
 def save(out: Path, rows: list[Row], meta: dict[str, Any]) -> tuple[Path, Path]:
@@ -46,9 +50,19 @@ def save(out: Path, rows: list[Row], meta: dict[str, Any]) -> tuple[Path, Path]:
     results.md."""
     out.mkdir(parents=True, exist_ok=True)
     groups = {r.group for r in rows}
-    merged = [r for r in load_rows(out) if r['group'] not in groups] + [asdict(r) for r in rows]
+    old = _load(out)
+    old_meta = old.get('meta', {})
+    kept = [r for r in old.get('rows', []) if r['group'] not in groups]
+    merged = kept + [asdict(r) for r in rows]
     merged.sort(key=lambda r: (r['group'], r['case']))
-    doc = {'meta': {**meta, 'written': time.strftime('%Y-%m-%d %H:%M:%S')}, 'rows': merged}
+    written = time.strftime('%Y-%m-%d %H:%M:%S')
+    stamps = {g: v for g, v in old_meta.get('groups', {}).items() if g not in groups}
+    for r in kept:
+        stamps.setdefault(r['group'], {'mode': old_meta.get('mode'), 'written': None,
+                                       'file_written': old_meta.get('written')})
+    stamps.update({g: {'mode': meta.get('mode'), 'written': written} for g in groups})
+    meta = {**meta, 'written': written, 'groups': dict(sorted(stamps.items()))}
+    doc = {'meta': meta, 'rows': merged}
     js = out / 'results.json'
     js.write_text(json.dumps(doc, indent=2, default=str) + '\n')
     md = out / 'results.md'
@@ -70,8 +84,14 @@ def markdown(rows: list[dict], meta: dict[str, Any]) -> str:
     for r in rows:
         if r['group'] != group:
             group = r['group']
-            lines += ['', f'## {group}', '', '| case | expected | observed | data lost | ok |',
-                      '|---|---|---|---|---|']
+            lines += ['', f'## {group}', '']
+            stamp = meta.get('groups', {}).get(group)
+            if stamp and stamp.get('written'):
+                lines += [f'Rows written {stamp["written"]} (mode {stamp.get("mode", "?")}).', '']
+            elif stamp:
+                lines += [f'Rows kept from an earlier run (in the results written '
+                          f'{stamp.get("file_written") or "?"}, mode {stamp.get("mode", "?")}).', '']
+            lines += ['| case | expected | observed | data lost | ok |', '|---|---|---|---|---|']
         lines.append(f'| {_cell(r["case"])} | {_cell(r["expected"])} | {_cell(r["observed"])} | '
                      f'{_cell(r["data_lost"])} | {"yes" if r["passed"] else "**NO**"} |')
     return '\n'.join(lines) + '\n'
