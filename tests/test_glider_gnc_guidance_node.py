@@ -223,12 +223,12 @@ def test_an_aborted_status_is_read_and_a_malformed_one_counted(ros_context):
     try:
         nav = {'glider_nav_odom': _nav(10.0, 2.0, 30.0), 'glider_gps': convert.navsatfix_msg(None, DATUM)}
         bad = JointState(name=['something'], position=[1.0])
-        for k, status in enumerate((None, _status_msg(False), bad)):
+        for k, status in enumerate((None, _status_msg(False), bad, _status_msg(math.nan))):
             ref = convert.joint_state_values(node.step(k * NS_PER_S, {
                 **nav, 'glider_autopilot_status': status})['glider_reference'], 'glider_reference')
             assert ref[4] == 0.0 and node.diagnostic_values()['state'] == 'DIVING'
-        assert node.counters['rejected.glider_autopilot_status'] == 1
-        ref = convert.joint_state_values(node.step(3 * NS_PER_S, {
+        assert node.counters['rejected.glider_autopilot_status'] == 2
+        ref = convert.joint_state_values(node.step(4 * NS_PER_S, {
             **nav, 'glider_autopilot_status': _status_msg(True)})['glider_reference'], 'glider_reference')
         assert ref[4] == 1.0 and node.diagnostic_values()['state'] == 'ABORTED'
     finally:

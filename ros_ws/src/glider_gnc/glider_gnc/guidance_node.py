@@ -206,6 +206,9 @@ class GuidanceNode(LockstepNode):
         except ValueError as exc:
             self.warn_input('glider_autopilot_status', f'{exc}: not read')
             return False
+        if not math.isfinite(aborted):
+            self.warn_input('glider_autopilot_status', f'aborted flag {aborted}: not read')
+            return False
         return bool(aborted > 0.5)
 
     def _has_fix(self, msg) -> bool:
