@@ -5,7 +5,9 @@
 
 Items (NAMES for --only): plant (one glider RK4 step, 1000 gliders per vehicle-step; reuses
 benchmarks/plant_step.py), mission (the default mission through the node graph with recording,
-all nodes in one process and one process per node, via scripts/run_mission.py), sweep (the
+all nodes in one process and one process per node, via scripts/run_mission.py), floor (the
+same graph with every node's work removed, benchmarks/graph_floor.py: the highest real-time
+factor the graph's runtime allows here), sweep (the
 42-run current sweep through the vectorised core), dr (one dead-reckoning LSTM step; dataset
 generation in sim-hours per wall second; one training epoch on the default dataset), recorder
 (messages per second written without loss), memory (a long mission: resident memory of every
