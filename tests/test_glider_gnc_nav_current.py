@@ -1,5 +1,6 @@
 """Depth-averaged current estimation from DR-vs-GPS drift, alone and inside the DR estimator."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -220,3 +221,49 @@ def test_auto_model_picks_the_trend_in_a_tide_and_the_constant_in_a_steady_curre
                       np.array([1500.0]))
     assert not steady.use_trend[0]
     np.testing.assert_array_equal(steady.at(20000.0), steady.constant.at(20000.0))
+
+
+def test_auto_model_takes_the_trend_from_a_tides_third_dive_and_not_in_steady_water():
+    """The steady-current test: a tide is told from the second dive-to-dive difference on
+    (the trend needs two samples), a steady current seen through dive-to-dive noise of the
+    size of ``auto_change_std_mps`` is not taken for a changing one."""
+    from glider_gnc.navigation.current_estimation import current_estimator
+    omega = 2.0 * math.pi / (12.42 * 3600.0)
+    params = CurrentEstimatorParams(model='auto', fix_std_m=3.0, auto_change_std_mps=0.003)
+    # an M2 ellipse of 0.15 m/s on a 0.1 m/s mean: ~1.5 cm/s change from one dive to the next
+    tide = current_estimator(1, None, params)
+    uses = []
+    for k in range(6):
+        _dives(tide, lambda t: np.array([0.1 + 0.15 * math.cos(omega * t + 1.0),
+                                         0.15 * math.sin(omega * t + 1.0)]), [k * 1800.0])
+        uses.append(bool(tide.use_trend[0]))
+    assert uses == [False, True, True, True, True, True]     # the trend from the third dive
+    np.testing.assert_array_equal(tide.at(12000.0), tide.trend.at(12000.0))
+    # steady currents, 400 gliders at once, sample noise as the test assumes (change + fixes):
+    # rejected on ~2 % of the dives (nominal 1 %; consecutive differences share a sample)
+    n, dives = 400, 8
+    noise = math.sqrt(0.003 ** 2 + 2.0 * 3.0 ** 2 / 1500.0 ** 2)
+    rng = np.random.default_rng(5)
+    steady = current_estimator(n, None, params)
+    chosen = np.zeros(n, dtype=int)
+    for k in range(dives):
+        sample = np.array([0.25, -0.1]) + rng.normal(0.0, noise, (n, 2))
+        steady.update(k * 1800.0 + 1500.0, np.ones(n, dtype=bool), sample * 1500.0,
+                      np.zeros((n, 2)), np.full(n, 1500.0))
+        chosen += steady.use_trend
+    assert 0.003 < chosen.sum() / (n * (dives - 2)) < 0.04
+    constant = current_estimator(n, None, replace(params, model='constant'))
+    rng = np.random.default_rng(5)
+    for k in range(dives):
+        sample = np.array([0.25, -0.1]) + rng.normal(0.0, noise, (n, 2))
+        constant.update(k * 1800.0 + 1500.0, np.ones(n, dtype=bool), sample * 1500.0,
+                        np.zeros((n, 2)), np.full(n, 1500.0))
+    use = steady.use_trend
+    np.testing.assert_array_equal(steady.at(20000.0)[~use], constant.at(20000.0)[~use])
+
+
+def test_auto_model_parameters_are_checked():
+    for bad in ({'auto_change_std_mps': -0.001}, {'auto_false_alarm': 0.0},
+                {'auto_false_alarm': 0.6}, {'auto_memory': 1.0}):
+        with pytest.raises(ValueError, match='auto_'):
+            CurrentEstimatorParams(model='auto', **bad)

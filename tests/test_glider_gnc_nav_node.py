@@ -276,6 +276,16 @@ def test_current_model_parameter_selects_the_trend_estimator(ros_context):
         assert type(node.core.current) is CurrentEstimator
     finally:
         node.destroy_node()
+    from glider_gnc.navigation.current_trend import CurrentModelSelector
+    from glider_gnc.navigation.dead_reckoning import default_params
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[
+        Parameter('method', value='slocum'), Parameter('current_model', value='auto')])
+    try:      # the steady-current test's sample error: the observer's, as default_params says
+        assert isinstance(node.core.current, CurrentModelSelector)
+        assert (node.params.current.auto_change_std_mps
+                == default_params('slocum').current.auto_change_std_mps == 0.05)
+    finally:
+        node.destroy_node()
     with pytest.raises(ValueError, match='model'):
         DeadReckoningNode(context=ros_context, parameter_overrides=[
             Parameter('method', value='slocum'), Parameter('current_model', value='harmonic')])

@@ -99,7 +99,8 @@ class DeadReckoningNode(LockstepNode):
                                                   d.current.trend_prior_mps_per_h),
                 trend_random_walk_mps_per_h_per_sqrt_h=self._param(
                     'current_trend_random_walk_mps_per_h_per_sqrt_h',
-                    d.current.trend_random_walk_mps_per_h_per_sqrt_h)))
+                    d.current.trend_random_walk_mps_per_h_per_sqrt_h),
+                auto_change_std_mps=d.current.auto_change_std_mps))
         self.core = DeadReckoning(1, self.params, self.model, initial[None, :], prior[None, :])
         self.depth_gate = DepthGate(1, DepthGateParams(
             max_rate_mps=self._param('depth_gate.max_rate_mps', DepthGateParams.max_rate_mps),

@@ -35,10 +35,18 @@ class CurrentEstimatorParams:
     rejected as outliers (m/s).
 
     model: 'constant' (the current is held over a dive), 'trend' (current and its rate of
-    change, extrapolated; ``current_trend``) or 'auto' (both; per vehicle the one that predicted
-    the recent dives better); trend_prior_mps_per_h: 1-sigma prior of the rate
-    (m/s per hour; an M2 tide of amplitude A turns at up to 0.51 A per hour);
-    trend_random_walk_mps_per_h_per_sqrt_h: how fast the rate itself may change."""
+    change, extrapolated; ``current_trend``) or 'auto' (both; per vehicle the trend once the
+    dive samples reject a steady current, ``current_trend.CurrentModelSelector``);
+    trend_prior_mps_per_h: 1-sigma prior of the rate (m/s per hour; an M2 tide of amplitude A
+    turns at up to 0.51 A per hour); trend_random_walk_mps_per_h_per_sqrt_h: how fast the rate
+    itself may change (m/s per hour per sqrt(hour)).
+
+    'auto' only: auto_change_std_mps: 1-sigma per axis of the part of a dive sample's error
+    that is new from one dive to the next (m/s; the slowly varying velocity_error_std_mps is
+    common to consecutive dives; ``default_params``: the velocity observer's test RMSE);
+    auto_false_alarm: probability that the steady-current test rejects a steady current
+    (dimensionless, per test); auto_memory: weight of the past dives in the test's fading
+    memory (dimensionless per dive, 0 = the last dive alone)."""
 
     prior_std_mps: float = 0.3
     random_walk_mps_per_sqrt_h: float = 0.05
@@ -49,6 +57,9 @@ class CurrentEstimatorParams:
     model: str = 'constant'
     trend_prior_mps_per_h: float = 0.1
     trend_random_walk_mps_per_h_per_sqrt_h: float = 0.2
+    auto_change_std_mps: float = 0.003
+    auto_false_alarm: float = 0.01
+    auto_memory: float = 0.5
 
     def __post_init__(self) -> None:
         if self.model not in CURRENT_MODELS:
@@ -56,6 +67,10 @@ class CurrentEstimatorParams:
                              f'{CURRENT_MODELS}')
         if not (self.trend_prior_mps_per_h >= 0.0 and self.trend_random_walk_mps_per_h_per_sqrt_h >= 0.0):
             raise ValueError('CurrentEstimatorParams: the trend prior and random walk must be >= 0')
+        if not (self.auto_change_std_mps >= 0.0 and 0.0 < self.auto_false_alarm < 0.5
+                and 0.0 <= self.auto_memory < 1.0):
+            raise ValueError('CurrentEstimatorParams: auto_change_std_mps must be >= 0, '
+                             'auto_false_alarm in (0, 0.5), auto_memory in [0, 1)')
         for name in ('prior_std_mps', 'velocity_error_std_mps', 'fix_std_m', 'max_current_mps'):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f'CurrentEstimatorParams.{name} must be > 0')

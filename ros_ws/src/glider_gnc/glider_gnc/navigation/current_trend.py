@@ -15,6 +15,8 @@ prior with c_dot = 0; the rate needs two dives to show.
 """
 from __future__ import annotations
 
+from statistics import NormalDist
+
 import numpy as np
 
 from .current_estimation import CurrentEstimator, CurrentEstimatorParams
@@ -97,18 +99,37 @@ class CurrentTrendEstimator(CurrentEstimator):
 
 class CurrentModelSelector:
     """``model = 'auto'``: the constant and the trend estimator side by side on the same dive
-    samples; per vehicle the dead reckoning uses the one whose predictions of the recent dive
-    samples were better (an exponentially weighted mean of the squared prediction error, weight
-    ``SCORE_MEMORY`` on the past). The trend is only chosen once it has seen three dives (the
-    rate needs two to show, the third to be tested)."""
+    samples; per vehicle the dead reckoning uses the trend once the dive samples reject a
+    steady current, otherwise the constant model.
 
-    SCORE_MEMORY = 0.5
+    The test (a fading-memory innovation chi-square test, as the manoeuvre detection of a
+    variable-dimension filter, Bar-Shalom & Birmiwal 1982): under a steady current two
+    consecutive dive samples differ only by what is new in each, the fix errors
+    (2 fix_std^2 / T^2 per sample) and the observer error that changes from dive to dive
+    (``auto_change_std_mps``); the slowly varying observer error (``velocity_error_std_mps``)
+    is common to both and cancels. So per dive k >= 1
+
+        nis_k = |s_k - s_(k-1)|^2 / (2 auto_change_std^2 + 2 fix_std^2 (1/T_k^2 + 1/T_(k-1)^2))
+
+    is chi-square with 2 degrees of freedom. Their fading-memory sum eps = m eps + nis_k (m =
+    ``auto_memory``), scaled to its effective degrees of freedom (Satterthwaite: 2 w1^2 / w2 of
+    the weights), is compared with the chi-square quantile (Wilson-Hilferty) at
+    1 - ``auto_false_alarm``: above it the current is changing and the trend (which needs two
+    samples for a rate) predicts the next dive. (Consecutive differences share a sample, so
+    the nis are not independent: with white sample noise the test rejects a steady current on
+    ~2 % of the dives at a nominal 1 %.) The random walks of the two filters are not
+    used for the choice: they are generous (a tide's change over one dive is within the
+    constant filter's 1-sigma), so their likelihoods do not tell the two waters apart."""
 
     def __init__(self, n: int, prior_ne: np.ndarray | None, params: CurrentEstimatorParams) -> None:
         self.params = params
         self.constant = CurrentEstimator(n, prior_ne, params)
         self.trend = CurrentTrendEstimator(n, prior_ne, params)
-        self.score = np.zeros((n, 2))          # [constant, trend], (m/s)^2
+        self.statistic = np.zeros(n)          # fading-memory sum of nis
+        self._w1 = np.zeros(n)                # sum of the weights
+        self._w2 = np.zeros(n)                # sum of the squared weights
+        self._last_interval = np.full(n, np.nan)
+        self._z = NormalDist().inv_cdf(1.0 - params.auto_false_alarm)
         self.use_trend = np.zeros(n, dtype=bool)
 
     @property
@@ -126,22 +147,35 @@ class CurrentModelSelector:
     def variance_at(self, t: float) -> np.ndarray:
         return np.where(self.use_trend, self.trend.variance_at(t), self.constant.variance_at(t))
 
+    def steady_rejected(self) -> np.ndarray:
+        """(N,) bool: the dive samples so far reject a steady current at ``auto_false_alarm``."""
+        seen = self._w1 > 0.0
+        w1 = np.where(seen, self._w1, 1.0)
+        dof = 2.0 * w1 ** 2 / np.where(seen, self._w2, 1.0)
+        x = self.statistic / w1 * dof / 2.0
+        quantile = dof * (1.0 - 2.0 / (9.0 * dof) + self._z * np.sqrt(2.0 / (9.0 * dof))) ** 3
+        return seen & (x > quantile)
+
     def update(self, t: float, mask: np.ndarray, fix_displacement: np.ndarray,
                relative_displacement: np.ndarray, interval_s: np.ndarray) -> np.ndarray:
-        """Score both models on the new dive sample (their predictions for mid-dive, before
-        learning from it), then update both."""
+        """Test the new dive sample against the last one, then update both models."""
+        p = self.params
         sample, ok, interval = self.constant.samples(mask, fix_displacement,
                                                      relative_displacement, interval_s)
         if ok.any():
             i = np.flatnonzero(ok)
-            c_pred = self.constant.estimate[i]
-            _, t_pred = self.trend.predict_rows(i, t - 0.5 * interval[i])
-            err = np.column_stack([np.sum((sample[i] - c_pred) ** 2, axis=1),
-                                   np.sum((sample[i] - t_pred) ** 2, axis=1)])
-            first = self.constant.dives[i] == 0
-            a = self.SCORE_MEMORY
-            self.score[i] = np.where(first[:, None], 0.0, a * self.score[i] + (1.0 - a) * err)
+            last = self.constant.last_sample[i]
+            has_last = np.all(np.isfinite(last), axis=1) & np.isfinite(self._last_interval[i])
+            t_last = np.where(has_last, self._last_interval[i], 1.0)
+            var = 2.0 * (p.auto_change_std_mps ** 2 + p.fix_std_m ** 2 / interval[i] ** 2
+                         + p.fix_std_m ** 2 / t_last ** 2)
+            nis = np.sum((sample[i] - np.where(has_last[:, None], last, 0.0)) ** 2, axis=1) / var
+            m = p.auto_memory
+            self.statistic[i] = np.where(has_last, m * self.statistic[i] + nis, self.statistic[i])
+            self._w1[i] = np.where(has_last, m * self._w1[i] + 1.0, self._w1[i])
+            self._w2[i] = np.where(has_last, m * m * self._w2[i] + 1.0, self._w2[i])
+            self._last_interval[i] = interval[i]
         self.constant.update(t, mask, fix_displacement, relative_displacement, interval_s)
         self.trend.update(t, mask, fix_displacement, relative_displacement, interval_s)
-        self.use_trend = (self.trend.dives >= 3) & (self.score[:, 1] < self.score[:, 0])
+        self.use_trend = (self.trend.dives >= 2) & self.steady_rejected()
         return ok
