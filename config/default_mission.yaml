@@ -32,7 +32,7 @@ glider:
   navigation:
     method: rnn              # rnn | slocum | truth | oracle
     model: ''                # LSTM model file ('' = the model shipped with glider_gnc)
-    current_model: constant  # constant | trend (+ the rate of change: tides) | auto (per dive, the better)
+    current_model: auto      # auto (trend once the dives reject a steady current) | constant | trend (+ rate: tides)
   depth_band_m: [5.0, 60.0]  # dive/climb cycles between these depths (m)
   dvl: false                 # publish the DVL reference velocity (training data)
 usv:

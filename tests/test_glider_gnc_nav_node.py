@@ -260,7 +260,7 @@ def test_node_defaults_are_the_cores_default_params(ros_context, tmp_path):
     node.destroy_node()
 
 
-def test_current_model_parameter_selects_the_trend_estimator(ros_context):
+def test_current_model_parameter_selects_the_estimator_auto_by_default(ros_context):
     from glider_gnc.navigation.current_estimation import CurrentEstimator
     from glider_gnc.navigation.current_trend import CurrentTrendEstimator
     node = DeadReckoningNode(context=ros_context, parameter_overrides=[
@@ -271,12 +271,18 @@ def test_current_model_parameter_selects_the_trend_estimator(ros_context):
         assert node.params.current.trend_random_walk_mps_per_h_per_sqrt_h == 0.1
     finally:
         node.destroy_node()
-    node = DeadReckoningNode(context=ros_context, parameter_overrides=[Parameter('method', value='slocum')])
+    from glider_gnc.navigation.current_trend import CurrentModelSelector
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[
+        Parameter('method', value='slocum'), Parameter('current_model', value='constant')])
     try:
         assert type(node.core.current) is CurrentEstimator
     finally:
         node.destroy_node()
-    from glider_gnc.navigation.current_trend import CurrentModelSelector
+    node = DeadReckoningNode(context=ros_context, parameter_overrides=[Parameter('method', value='slocum')])
+    try:      # the default
+        assert isinstance(node.core.current, CurrentModelSelector)
+    finally:
+        node.destroy_node()
     from glider_gnc.navigation.dead_reckoning import default_params
     node = DeadReckoningNode(context=ros_context, parameter_overrides=[
         Parameter('method', value='slocum'), Parameter('current_model', value='auto')])

@@ -46,7 +46,8 @@ from glider_gnc.mission_sim import plots
 from glider_gnc.mission_sim.sweep import SweepSettings, autopilot_params, run_sweep
 from glider_gnc.mission_sim.thesis_cases import (DIVE_S, FIRST_DIVE_S, LOOKAHEAD_M, KI,
                                                  SWEEP_PATH, SWEEP_DIRECTIONS_DEG,
-                                                 SWEEP_SPEEDS_MPS, cross_current,
+                                                 SWEEP_SPEEDS_MPS, THESIS_CURRENT_MODEL,
+                                                 cross_current,
                                                  dr_mission, sweep_runs, thesis_value)
 
 REPO = Path(__file__).resolve().parents[3]
@@ -104,7 +105,8 @@ def graph_mission(r, args, mission, duration) -> tuple[dict, dict]:
                       'waypoints': [list(p) for p in SWEEP_PATH],
                       'guidance': {'law': r['law'], 'lookahead_m': LOOKAHEAD_M, 'ki': KI,
                                    'acceptance_radius_m': mission.acceptance_radius_m},
-                      'navigation': {'method': args.navigation, 'model': args.model},
+                      'navigation': {'method': args.navigation, 'model': args.model,
+                                     'current_model': THESIS_CURRENT_MODEL},
                       'depth_band_m': [mission.depth_min_m, mission.depth_max_m]},
            'usv': {'enabled': False}}
     cfg['glider']['guidance']['pitch_deg'] = mission.pitch_abs_deg
@@ -294,6 +296,7 @@ def main(argv: list[str] | None = None) -> int:
     results = {
         'experiment': 'current_sweep', 'quick': args.quick, 'graph': args.graph, 'seed': args.seed,
         'settings': {'navigation': args.navigation, 'model': args.model or 'shipped',
+                     'current_model': THESIS_CURRENT_MODEL,
                      'path_ne_m': SWEEP_PATH, 'start_ne_m': (0.0, 100.0), 'lookahead_m': LOOKAHEAD_M,
                      'ki': KI, 'acceptance_radius_m': mission.acceptance_radius_m,
                      'first_dive_max_s': mission.first_dive_max_s,

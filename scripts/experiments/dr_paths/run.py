@@ -28,6 +28,7 @@ from glider_gnc.guidance.metrics import mean_abs
 from glider_gnc.guidance.mission import MissionState
 from glider_gnc.mission_sim import plots, simulate
 from glider_gnc.mission_sim.thesis_cases import (CASE_CURRENT, DIVE_S, FIRST_DIVE_S, STRAIGHT,
+                                                 THESIS_CURRENT_MODEL,
                                                  ZIGZAG, case2, dr_mission)
 
 NAMES = ('straight', 'zigzag')
@@ -79,6 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     results = {
         'experiment': 'dr_paths', 'quick': args.quick, 'seed': args.seed,
         'settings': {'navigation': args.navigation, 'model': args.model or 'shipped',
+                     'current_model': THESIS_CURRENT_MODEL,
                      'current': CASE_CURRENT, 'straight_path_ne_m': STRAIGHT,
                      'straight_start_ne_m': (0.0, 100.0), 'zigzag_path_ne_m': ZIGZAG,
                      'law': 'ilos', 'lookahead_m': 15.0, 'ki': 0.05,

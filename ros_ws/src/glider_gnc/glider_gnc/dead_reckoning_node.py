@@ -16,7 +16,9 @@ and the start and end of each are published at once (WARN / OK).
 ``method``: rnn (LSTM observers, ``model_path`` '' = the model shipped in glider_gnc/models),
 slocum (Algorithm 1), oracle (the true relative velocity through the same integration; reads
 the truth topics, evaluation only) or truth (publishes the simulator's truth, with the true
-current, for experiments that need perfect navigation).
+current, for experiments that need perfect navigation). ``current_model``: auto (default: the
+trend once the dive samples reject a steady current), constant (the thesis's: the last dive's
+current held) or trend (current + rate of change).
 """
 from __future__ import annotations
 

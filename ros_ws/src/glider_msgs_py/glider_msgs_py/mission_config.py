@@ -119,7 +119,7 @@ SCHEMA: dict[str, Any] = {
         'navigation': {
             'method': ('str', 'rnn', _choice('rnn', 'slocum', 'truth', 'oracle')),
             'model': ('str', '', None),
-            'current_model': ('str', 'constant', _choice('constant', 'trend', 'auto')),
+            'current_model': ('str', 'auto', _choice('constant', 'trend', 'auto')),
         },
         'depth_band_m': ('list', [5.0, 60.0], _depth_band),
         'dvl': ('bool', False, None),

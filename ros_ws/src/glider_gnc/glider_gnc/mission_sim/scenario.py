@@ -34,7 +34,8 @@ class GliderScenario:
     los, mission: guidance parameters (eq. 4.6-4.10, Algorithm 3).
     navigation: 'truth' (guidance on the true position), 'rnn', 'slocum' or 'oracle'
       (dead reckoning, glider_gnc.navigation); model_path: LSTM model file ('' = shipped one);
-      current_model: 'constant' | 'trend' (the dead reckoning's current estimator).
+      current_model: 'auto' (default) | 'constant' | 'trend' (the dead reckoning's current
+        estimator).
     noise_scale: multiplies every sensor error (the sensor nodes' ``noise_scale``: 1 = Table
       3.1 IMU/AHRS, transducer and GPS errors, 0 = perfect sensors).
     gains_preset: autopilot gain table ('thesis' | 'paper'); seed: the mission seed.
@@ -52,7 +53,7 @@ class GliderScenario:
     mission: MissionParams = field(default_factory=MissionParams)
     navigation: str = 'rnn'
     model_path: str = ''
-    current_model: str = 'constant'
+    current_model: str = 'auto'
     noise_scale: float = 1.0
     gains_preset: str = 'thesis'
     seed: int = 1

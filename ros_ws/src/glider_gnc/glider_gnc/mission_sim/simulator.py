@@ -14,7 +14,9 @@ the nodes call:
 
 Gliders that share parameters share one core object (a group); each glider keeps its own
 random streams (``glider_msgs_py.seeding`` from its scenario's seed), so glider i of a batch
-flies as the node graph does with that seed.
+flies as the node graph does with that seed -- when its seed is its own: gliders with the same
+seed and noise scale share one sensor core and its streams (their noise then depends on the
+batch composition).
 """
 from __future__ import annotations
 
@@ -80,7 +82,7 @@ def build_current(scenarios: Sequence[GliderScenario]) -> CurrentModel:
 
 
 def navigation_params(method: str, model, schedule: Schedule,
-                      current_model: str = 'constant') -> DeadReckoningParams:
+                      current_model: str = 'auto') -> DeadReckoningParams:
     """The dead-reckoning parameters the navigation node uses by default (the same function),
     with the mission's current model."""
     p = default_params(method, model, 1.0 / schedule.imu_hz)

@@ -9,7 +9,9 @@ ILOS. The thesis gives no look-ahead for cases
 2-3 nor the zig-zag waypoints: the paper's Lambda = 15 m and a four-leg zig-zag of +-300 m are
 used. Surfacing plan (not in the thesis, which surfaced only when the DR believed a waypoint
 reached): a 300 s first dive to learn the current, then at most ``DIVE_S`` per dive, with
-the 50 m acceptance radius of the mission config.
+the 50 m acceptance radius of the mission config. The dead reckoning of cases 2-3 estimates
+the current as the thesis does (``THESIS_CURRENT_MODEL``: the depth-averaged current of the
+last dive, held), not with the mission default ``auto``; ``current_model=`` changes it.
 """
 from __future__ import annotations
 
@@ -30,6 +32,7 @@ SWEEP_SPEEDS_MPS = (0.1, 0.2, 0.4)
 SWEEP_DIRECTIONS_DEG = (0.0, 30.0, 90.0, 150.0, 210.0, 270.0, 330.0)
 LOOKAHEAD_M, KI = 15.0, 0.05
 FIRST_DIVE_S, DIVE_S = 300.0, 1200.0
+THESIS_CURRENT_MODEL = 'constant'
 
 # Table 4.1 of the thesis: mean cross-track error (m) per law, speed (m/s) and direction (deg).
 THESIS_TABLE_4_1: dict[str, dict[float, tuple[float, ...]]] = {
@@ -50,12 +53,13 @@ def dr_mission(first_dive_s: float = FIRST_DIVE_S, dive_s: float = DIVE_S,
 
 
 def case2(navigation: str = 'rnn', *, seed: int = 1, noise_scale: float = 1.0,
-          mission: MissionParams | None = None, model_path: str = '') -> list[GliderScenario]:
+          mission: MissionParams | None = None, model_path: str = '',
+          current_model: str = THESIS_CURRENT_MODEL) -> list[GliderScenario]:
     """[straight line from (0, 100 m), zig-zag from the origin] with dead-reckoning feedback."""
     m = mission or dr_mission()
     common = dict(current=CASE_CURRENT, los=LosParams('ilos', LOOKAHEAD_M, KI), mission=m,
                   navigation=navigation, model_path=model_path, noise_scale=noise_scale,
-                  seed=seed)
+                  seed=seed, current_model=current_model)
     return [GliderScenario(start_ne_m=(0.0, 100.0), waypoints_ne_m=STRAIGHT, **common),
             GliderScenario(start_ne_m=(0.0, 0.0), waypoints_ne_m=ZIGZAG, **common)]
 
@@ -71,12 +75,14 @@ def sweep_runs(speeds: tuple[float, ...] = SWEEP_SPEEDS_MPS,
 def case3(runs: list[Mapping], navigation: str = 'rnn', *, seed: int = 1,
           noise_scale: float = 1.0, mission: MissionParams | None = None,
           path: tuple[tuple[float, float], ...] = SWEEP_PATH, model_path: str = '',
-          gains_preset: str = 'thesis') -> list[GliderScenario]:
+          gains_preset: str = 'thesis',
+          current_model: str = THESIS_CURRENT_MODEL) -> list[GliderScenario]:
     """One glider per run of ``sweep_runs`` on the straight line of case 2."""
     m = mission or dr_mission()
     base = GliderScenario(start_ne_m=(0.0, 100.0), waypoints_ne_m=path, mission=m,
                           navigation=navigation, model_path=model_path,
-                          noise_scale=noise_scale, seed=seed, gains_preset=gains_preset)
+                          noise_scale=noise_scale, seed=seed, gains_preset=gains_preset,
+                          current_model=current_model)
     return [replace(base, los=LosParams(str(r['law']), LOOKAHEAD_M, KI),
                     current={'type': 'constant', 'speed_mps': float(r['speed_mps']),
                              'direction_deg': float(r['direction_deg'])})

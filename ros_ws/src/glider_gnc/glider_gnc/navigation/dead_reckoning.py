@@ -223,7 +223,7 @@ def default_params(method: str, model: VelocityObserverModel | None = None,
                    step_period_s: float = 0.1) -> DeadReckoningParams:
     """The parameters the dead-reckoning node uses when none are set (one source for the node's
     parameter defaults and for the batch mission simulator, so both navigate alike): GPS 3 m,
-    the current estimator with that fix error, the covariance growth from the model's test RMSE
+    the current estimator with that fix error and the ``auto`` current model, the covariance growth from the model's test RMSE
     (rnn; 0.05 m/s for slocum/oracle; also the dive-to-dive sample error of the `auto` current
     model's steady-current test) and the core's depth-rate filter (an rnn model's recorded
     front end replaces it inside ``DeadReckoning``)."""
@@ -234,4 +234,5 @@ def default_params(method: str, model: VelocityObserverModel | None = None,
         dive_gap_s=30.0, initial_std_m=10.0, fix_std_m=fix_std_m, velocity_error_std_mps=sigma_v,
         depth_rate=DepthRateParams(), slocum=SlocumParams(min_pitch_deg=8.0, angle_of_attack_deg=0.0),
         current=CurrentEstimatorParams(prior_std_mps=0.3, random_walk_mps_per_sqrt_h=0.05,
-                                       fix_std_m=fix_std_m, auto_change_std_mps=sigma_v))
+                                       fix_std_m=fix_std_m, auto_change_std_mps=sigma_v,
+                                       model='auto'))
