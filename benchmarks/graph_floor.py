@@ -87,9 +87,10 @@ def bench_floor(quick: bool, work: Path) -> tuple[list[dict], dict]:
         rows.append(row(f'graph, {LABELS[layout]}, {what}: rtf of the ticking', rtf, 'x',
                         note=f'{sim_text(long_s)} sim; {rate:.0f} sim s per CPU s of ticking '
                              f'(runs of {sim_text(short_s)} and {sim_text(long_s)})'))
-        met = ceiling >= target if zero else None
+        judged = zero and record      # the targets are with recording on
+        met = ceiling >= target if judged else None
         rows.append(row(f'graph, {LABELS[layout]}, {what}: ceiling on this machine', ceiling, 'x',
-                        f'>= {target:g} reachable' if zero else '', met,
+                        f'>= {target:g} reachable' if judged else '', met,
                         f'sim s per CPU s of ticking x {where}'))
     return rows, raw
 
