@@ -39,7 +39,7 @@ def replay_step(node: Any, step: Any) -> Any:
     last: dict[str, Any] = {}
 
     def callback(t_ns: int, inputs: dict[str, Any]) -> dict[str, Any]:
-        due = [k for k in step.outputs if t_ns % node._outputs[k].period == 0]
+        due = [k for k in step.outputs if node.due(k, t_ns)]
         if all(k in last for k in due):
             return {k: restamp(last[k], t_ns) for k in due}
         produced = real(t_ns, inputs) or {}

@@ -77,19 +77,19 @@ def main(argv: list[str] | None = None) -> int:
         print('error: --params-file (nothing): file does not exist', file=sys.stderr)
         return 2
     from glider_msgs_py.node_set import replace_nodes
+    record = not args.no_record
     try:
-        replace_nodes(mc.node_names(cfg), args.node)
+        names = replace_nodes(mc.node_names(cfg, record=record), args.node)
     except ValueError as exc:
         print(f'error: {exc}', file=sys.stderr)
         return 2
-    problems = _preflight(cfg, args, ros_args)
+    problems = _preflight(cfg, args, ros_args, names)
     if problems:
         print('configuration error (nothing was started):', file=sys.stderr)
         for line in problems:
             print(f'  {line}', file=sys.stderr)
         return 2
 
-    record = not args.no_record
     bag = None
     if record:
         bag = args.record or REPO / 'runs' / f'{time.strftime("%Y%m%d-%H%M%S")}-{config_path.stem}'
@@ -102,7 +102,6 @@ def main(argv: list[str] | None = None) -> int:
                                 stall_timeout_s=args.stall_timeout, record=record)
     params_file = work / 'params.yaml'
     params_file.write_text(mc.params_file_text(params))
-    names = replace_nodes(mc.node_names(cfg, record=record), args.node)
 
     from glider_msgs_py.supervisor import run_node_set
 
@@ -128,12 +127,13 @@ def main(argv: list[str] | None = None) -> int:
     return result.exit_code
 
 
-def _preflight(cfg: dict, args: argparse.Namespace, ros_args: list[str]) -> list[str]:
-    """Parameter files and every node's parameters, checked before anything starts."""
+def _preflight(cfg: dict, args: argparse.Namespace, ros_args: list[str],
+               node_specs: list[str]) -> list[str]:
+    """Parameter files and every node's parameters (each node of ``node_specs`` built once),
+    checked before anything starts."""
     from glider_msgs_py import mission_config as mc
     from glider_msgs_py import preflight
     from glider_msgs_py.env import apply_ros_env
-    from glider_msgs_py.node_set import replace_nodes
     from glider_msgs_py.topics import CLOCK
 
     names = mc.node_names(cfg, record=True)
@@ -146,7 +146,7 @@ def _preflight(cfg: dict, args: argparse.Namespace, ros_args: list[str]) -> list
         generated = Path(tmp) / 'params.yaml'
         generated.write_text(mc.params_file_text(mc.node_parameters(cfg, record=False)))
         return preflight.construction_problems(
-            replace_nodes(mc.node_names(cfg, record=False), args.node), ['--ros-args', '--params-file', str(generated), *ros_args],
+            node_specs, ['--ros-args', '--params-file', str(generated), *ros_args],
             int(os.environ.get('ROS_DOMAIN_ID', '0')))
 
 

@@ -23,6 +23,7 @@ current held) or trend (current + rate of change).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -36,7 +37,7 @@ from glider_msgs_py.seawater import depth_from_pressure
 from glider_msgs_py.sensor_validity import imu_valid, navsatfix_corrupt
 from glider_msgs_py.stamps import NS_PER_S, stamp_ns
 
-from .navigation import (CurrentEstimatorParams, DeadReckoning, DeadReckoningParams,
+from .navigation import (DeadReckoning, DeadReckoningParams,
                          DepthRateParams, SlocumParams, body_velocity_from_ned,
                          default_model_path, load_model)
 from .navigation.dead_reckoning import METHODS, default_params
@@ -91,7 +92,8 @@ class DeadReckoningNode(LockstepNode):
                 min_pitch_deg=self._param('slocum_min_pitch_deg', d.slocum.min_pitch_deg),
                 angle_of_attack_deg=self._param('slocum_angle_of_attack_deg',
                                                 d.slocum.angle_of_attack_deg)),
-            current=CurrentEstimatorParams(
+            current=replace(
+                d.current,
                 prior_std_mps=self._param('current_prior_std_mps', d.current.prior_std_mps),
                 random_walk_mps_per_sqrt_h=self._param('current_random_walk_mps_per_sqrt_h',
                                                        d.current.random_walk_mps_per_sqrt_h),
@@ -101,8 +103,7 @@ class DeadReckoningNode(LockstepNode):
                                                   d.current.trend_prior_mps_per_h),
                 trend_random_walk_mps_per_h_per_sqrt_h=self._param(
                     'current_trend_random_walk_mps_per_h_per_sqrt_h',
-                    d.current.trend_random_walk_mps_per_h_per_sqrt_h),
-                auto_change_std_mps=d.current.auto_change_std_mps))
+                    d.current.trend_random_walk_mps_per_h_per_sqrt_h)))
         self.core = DeadReckoning(1, self.params, self.model, initial[None, :], prior[None, :])
         self.depth_gate = DepthGate(1, DepthGateParams(
             max_rate_mps=self._param('depth_gate.max_rate_mps', DepthGateParams.max_rate_mps),

@@ -223,8 +223,8 @@ def default_params(method: str, model: VelocityObserverModel | None = None,
                    step_period_s: float = 0.1) -> DeadReckoningParams:
     """The parameters the dead-reckoning node uses when none are set (one source for the node's
     parameter defaults and for the batch mission simulator, so both navigate alike): GPS 3 m,
-    the current estimator with that fix error and the ``auto`` current model, the covariance growth from the model's test RMSE
-    (rnn; 0.05 m/s for slocum/oracle; also the dive-to-dive sample error of the `auto` current
+    the ``auto`` current model with that fix error, the covariance growth from the model's test
+    RMSE (rnn; 0.05 m/s for slocum/oracle; also the dive-to-dive sample error of the ``auto``
     model's steady-current test) and the core's depth-rate filter (an rnn model's recorded
     front end replaces it inside ``DeadReckoning``)."""
     sigma_v = model_velocity_error_std(model, 0.03) if model is not None else 0.05
