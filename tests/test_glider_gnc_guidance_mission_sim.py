@@ -67,8 +67,14 @@ def test_a_glider_flies_the_same_alone_and_in_a_batch():
     a = scenario(navigation='slocum', seed=5)
     b = scenario(navigation='slocum', seed=6, start_ne_m=(0.0, -30.0),
                  current={'type': 'constant', 'speed_mps': 0.2, 'direction_deg': 200.0})
+    # c shares a's seed (one sensor group in the batch) but flies another current
+    c = scenario(navigation='slocum', seed=5, start_ne_m=(0.0, 40.0),
+                 current={'type': 'constant', 'speed_mps': 0.15, 'direction_deg': 10.0})
     alone = simulate([a], 200.0)
-    batch = simulate([b, a], 200.0)
-    np.testing.assert_allclose(batch.north[:, 1], alone.north[:, 0], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(batch.nav_east[:, 1], alone.nav_east[:, 0], rtol=0, atol=1e-9)
+    alone_c = simulate([c], 200.0)
+    batch = simulate([b, a, c], 200.0)
+    for col, one in ((1, alone), (2, alone_c)):
+        np.testing.assert_allclose(batch.north[:, col], one.north[:, 0], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(batch.nav_east[:, col], one.nav_east[:, 0], rtol=0, atol=1e-9)
     assert np.max(np.abs(batch.east[:, 0] - batch.east[:, 1])) > 5.0
+    assert np.max(np.abs(batch.east[:, 2] - batch.east[:, 1])) > 5.0

@@ -3,7 +3,16 @@ import numpy as np
 import pytest
 
 from glider_gnc.mission_sim.sweep import SweepSettings, fly_batch, run_sweep
-from glider_gnc.mission_sim.thesis_cases import dr_mission, sweep_runs
+from glider_gnc.mission_sim.thesis_cases import current_seed, dr_mission, sweep_runs
+
+
+def test_each_current_of_the_sweep_has_its_own_seed_shared_by_both_laws():
+    runs = sweep_runs()
+    seeds = {(r['law'], r['speed_mps'], r['direction_deg']):
+             current_seed(1, r['speed_mps'], r['direction_deg']) for r in runs}
+    assert len(set(seeds.values())) == 21                   # 3 speeds x 7 directions
+    assert all(seeds[('los', v, d)] == s for (law, v, d), s in seeds.items())
+    assert current_seed(1, 0.2, 90.0) == 1_200_090 and current_seed(3, 0.1, 330.0) == 3_100_330
 
 
 @pytest.mark.slow
@@ -18,6 +27,10 @@ def test_worker_processes_reproduce_the_in_process_batches():
         alone = fly_batch([run], settings, mission, 60.0, verbose=False)
         np.testing.assert_array_equal(pooled.cross_true[:len(alone.t), i], alone.cross_true[:, 0])
         assert pooled.rows[i] == alone.rows[0]
+    # both in one batch: the same figures (each run's noise is its current's seed)
+    together = fly_batch(runs, settings, mission, 60.0, verbose=False)
+    assert together.rows == pooled.rows
+    assert [r['seed'] for r in pooled.rows] == [2_400_090, 2_400_270]
     # opposite cross currents push the gliders to opposite sides of their start offset
     assert pooled.rows[0]['mean_abs_cross_track_m'] != pooled.rows[1]['mean_abs_cross_track_m']
     assert pooled.cpu_s > 0.0 and pooled.wall_s > 0.0

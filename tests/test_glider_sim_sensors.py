@@ -2,12 +2,13 @@
 import math
 
 import numpy as np
+import pytest
 
 from glider_msgs_py.seawater import depth_from_pressure
 from glider_sim.sensors.dvl import Dvl
 from glider_sim.sensors.gps import Gps, GpsParams
 from glider_sim.sensors.imu import Imu, ImuParams
-from glider_sim.sensors.noise import GaussMarkov, RandomWalk
+from glider_sim.sensors.noise import GaussMarkov, RandomWalk, RowStreams
 from glider_sim.sensors.pressure import PressureParams, PressureSensor
 
 
@@ -98,3 +99,38 @@ def test_dvl_accuracy_follows_table_3_2_and_is_invalid_at_the_surface():
     assert np.allclose(meas.mean(axis=0), v[0], atol=3e-4)
     valid, _, _ = dvl.measure(v, np.ones(4000, dtype=bool))
     assert not valid.any()
+
+
+def test_each_vehicle_of_a_batch_sees_the_noise_of_a_model_of_its_own():
+    """IMUs, pressure sensors and GPSs of three vehicles on RowStreams (vehicles 0 and 1 share a
+    seed) = three one-vehicle models with those seeds, whatever each vehicle's inputs."""
+    rng = np.random.default_rng(7)
+    accel, omega = rng.normal(size=(3, 3)), rng.normal(size=(3, 3)) * 0.1
+    euler = rng.normal(size=(3, 3)) * 0.3
+    depth = np.array([0.0, 12.0, 55.0])
+    seeds = (42, 42, 5)
+
+    def streams(offset):
+        gens = {s: np.random.default_rng(s + offset) for s in set(seeds)}
+        return RowStreams([gens[s] for s in seeds])
+    batch = (Imu(3, 10.0, rng=streams(0)), PressureSensor(3, rng=streams(1)),
+             Gps(3, 1.0, rng=streams(2)))
+    own = [(Imu(1, 10.0, rng=np.random.default_rng(s)),
+            PressureSensor(1, rng=np.random.default_rng(s + 1)),
+            Gps(1, 1.0, rng=np.random.default_rng(s + 2))) for s in seeds]
+    up = np.array([True, False, True])
+    for _ in range(40):
+        s = batch[0].measure(accel, omega, euler)
+        p = batch[1].measure(depth)
+        fix, pos = batch[2].measure(np.column_stack([depth, depth, depth]), up)
+        for i, (imu, pressure, gps) in enumerate(own):
+            one = imu.measure(accel[i], omega[i], euler[i])
+            np.testing.assert_array_equal(s.specific_force[i], one.specific_force[0])
+            np.testing.assert_array_equal(s.euler[i], one.euler[0])
+            assert p[i] == pressure.measure(depth[i:i + 1])[0]
+            f1, p1 = gps.measure(np.full((1, 3), depth[i]), up[i:i + 1])
+            assert fix[i] == f1[0]
+            np.testing.assert_array_equal(pos[i], p1[0])
+    assert not np.array_equal(s.specific_force[0], s.specific_force[1])   # inputs differ
+    with pytest.raises(ValueError, match='streams of 3 vehicles'):
+        streams(0).standard_normal((2, 3))

@@ -47,7 +47,7 @@ from glider_gnc.mission_sim.sweep import SweepSettings, autopilot_params, run_sw
 from glider_gnc.mission_sim.thesis_cases import (DIVE_S, FIRST_DIVE_S, LOOKAHEAD_M, KI,
                                                  SWEEP_PATH, SWEEP_DIRECTIONS_DEG,
                                                  SWEEP_SPEEDS_MPS, THESIS_CURRENT_MODEL,
-                                                 cross_current,
+                                                 cross_current, current_seed,
                                                  dr_mission, sweep_runs, thesis_value)
 
 REPO = Path(__file__).resolve().parents[3]
@@ -98,7 +98,8 @@ def settings(args) -> SweepSettings:
 
 def graph_mission(r, args, mission, duration) -> tuple[dict, dict]:
     """(mission config, guidance parameter overrides) of one run for scripts/run_mission.py."""
-    cfg = {'seed': args.seed, 'duration_s': duration,
+    cfg = {'seed': current_seed(args.seed, r['speed_mps'], r['direction_deg']),
+           'duration_s': duration,
            'current': {'type': 'constant', 'speed_mps': r['speed_mps'],
                        'direction_deg': r['direction_deg']},
            'glider': {'start': {'north_m': 0.0, 'east_m': 100.0, 'depth_m': 0.0, 'heading_deg': 0.0},

@@ -1,15 +1,16 @@
 """The glider sensor nodes of the graph for a batch: IMU/AHRS, pressure, GPS (glider_sim models).
 
-Gliders are grouped by (seed, noise_scale); each group has one model of each sensor drawing from
-``node_rng(seed, <sensor node name>)``, as the sensor nodes do. A glider alone in its group
-therefore sees exactly the noise of the node graph run with its seed; gliders sharing a seed
-get independent noise from the same stream. The navigation and the autopilot read the same
-numbers the messages carry: the AHRS attitude (sampled from the truth attitude and passed on,
-each through the ENU/FLU quaternion of the Odometry and Imu messages), gyro rates and specific
-force (10 Hz), the depth
-converted back from the transducer's pressure (held between its 2 Hz samples), the GPS fix
-(1 Hz, status held in between; its position passed through WGS84 around the glider's datum and
-back, as the NavSatFix does) and the plant's actuator state.
+Gliders are grouped by noise_scale; each group has one model of each sensor whose row i draws
+from glider i's ``node_rng(seed, <sensor node name>)``, as that glider's sensor node does
+(``RowStreams``). Every glider therefore sees exactly the noise of the node graph run with its
+seed, whichever other gliders share its batch (gliders with the same seed see the same noise).
+
+The navigation and the autopilot read the same numbers the messages carry: the AHRS attitude
+(sampled from the truth attitude and passed on, each through the ENU/FLU quaternion of the
+Odometry and Imu messages), gyro rates and specific force (10 Hz), the depth converted back
+from the transducer's pressure (held between its 2 Hz samples), the GPS fix (1 Hz, status held
+in between; its position passed through WGS84 around the glider's datum and back, as the
+NavSatFix does) and the plant's actuator state.
 """
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ from glider_msgs_py.seeding import node_rng
 from glider_sim.seawing import SeawingParams
 from glider_sim.sensors.gps import Gps, GpsParams
 from glider_sim.sensors.imu import Imu, ImuParams
+from glider_sim.sensors.noise import RowStreams
 from glider_sim.sensors.pressure import PressureParams, PressureSensor
 
 from .scenario import GliderScenario
@@ -70,16 +72,22 @@ class SensorSuite:
         self.schedule = schedule
         self.vehicle = vehicle if vehicle is not None else SeawingParams()
         self.groups: list[tuple[np.ndarray, Imu, PressureSensor, Gps]] = []
-        keys: dict[tuple[int, float], list[int]] = {}
+        scales: dict[float, list[int]] = {}
         for i, s in enumerate(scenarios):
-            keys.setdefault((s.seed, float(s.noise_scale)), []).append(i)
-        for (seed, scale), idx in keys.items():
+            scales.setdefault(float(s.noise_scale), []).append(i)
+        for scale, idx in scales.items():
             m = len(idx)
+
+            def streams(node: str) -> RowStreams:
+                by_seed: dict[int, np.random.Generator] = {}
+                return RowStreams([by_seed.setdefault(scenarios[i].seed,
+                                                      node_rng(scenarios[i].seed, node))
+                                   for i in idx])
             self.groups.append((
                 np.array(idx),
-                Imu(m, schedule.imu_hz, ImuParams().scaled(scale), node_rng(seed, topics.IMU)),
-                PressureSensor(m, PressureParams().scaled(scale), node_rng(seed, topics.PRESSURE)),
-                Gps(m, schedule.gps_hz, GpsParams().scaled(scale), node_rng(seed, topics.GPS))))
+                Imu(m, schedule.imu_hz, ImuParams().scaled(scale), streams(topics.IMU)),
+                PressureSensor(m, PressureParams().scaled(scale), streams(topics.PRESSURE)),
+                Gps(m, schedule.gps_hz, GpsParams().scaled(scale), streams(topics.GPS))))
         datums: dict[Datum, list[int]] = {}
         for i, s in enumerate(scenarios):
             datums.setdefault(Datum(*s.datum_deg), []).append(i)

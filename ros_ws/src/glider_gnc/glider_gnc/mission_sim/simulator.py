@@ -12,11 +12,10 @@ the nodes call:
 5. autopilot (glider_gnc.control.Autopilot, 2 Hz) on the references, the IMU attitude, the
    pressure depth and the actuator state.
 
-Gliders that share parameters share one core object (a group); each glider keeps its own
-random streams (``glider_msgs_py.seeding`` from its scenario's seed), so glider i of a batch
-flies as the node graph does with that seed -- when its seed is its own: gliders with the same
-seed and noise scale share one sensor core and its streams (their noise then depends on the
-batch composition).
+Gliders that share parameters share one core object (a group); each glider sees the random
+streams of its scenario's seed (``glider_msgs_py.seeding``; row i of the batch sensors draws
+from glider i's generators, ``sensing.SensorSuite``), so glider i of a batch flies as the node
+graph does with that seed, whichever gliders share its batch.
 """
 from __future__ import annotations
 

@@ -33,7 +33,8 @@ class SweepSettings:
     """What every run of a sweep shares.
 
     navigation: 'rnn' | 'slocum' | 'oracle' | 'truth' (feedback of the guidance);
-    model_path: LSTM model file ('' = the shipped one); seed: mission seed;
+    model_path: LSTM model file ('' = the shipped one); seed: the sweep's seed (each run flies
+    ``thesis_cases.current_seed(seed, speed, direction)``);
     pump_kg: net buoyancy of dives/climbs (kg, thesis 0.3); pitch_deg: glide pitch (deg, 25).
     """
     navigation: str = 'rnn'
@@ -90,12 +91,13 @@ def speed_through_water(log: MissionLog) -> np.ndarray:
                     np.nan)
 
 
-def run_rows(log: MissionLog, runs: Sequence[Mapping]) -> list[dict]:
-    """Per run: mean/max |y_e| of the true position while following (thesis y_bar, paper eq.
-    20), the part of that mean gathered before convergence (the approach from the start offset
-    and the first dive with the current unknown), the mean once converged, finished, mission
-    time, surfacings, DR error at the fixes, the mean speed through the water (None: never
-    dived)."""
+def run_rows(log: MissionLog, runs: Sequence[Mapping],
+             seeds: Sequence[int] | None = None) -> list[dict]:
+    """Per run (with its mission seed when ``seeds`` are given): mean/max |y_e| of the true
+    position while following (thesis y_bar, paper eq. 20), the part of that mean gathered
+    before convergence (the approach from the start offset and the first dive with the current
+    unknown), the mean once converged, finished, mission time, surfacings, DR error at the
+    fixes, the mean speed through the water (None: never dived)."""
     following = log.state != int(MissionState.DONE)
     water_speed = speed_through_water(log)
     out = []
@@ -107,7 +109,8 @@ def run_rows(log: MissionLog, runs: Sequence[Mapping]) -> list[dict]:
         early = m & ~late
         approach = (float(np.abs(log.cross_true[early, i]).sum() / max(int(m.sum()), 1))
                     if t_conv is not None else None)
-        out.append({**r, 'mean_abs_cross_track_m': float(mean_abs(log.cross_true[:, i], m)),
+        out.append({**r, **({'seed': int(seeds[i])} if seeds is not None else {}),
+                    'mean_abs_cross_track_m': float(mean_abs(log.cross_true[:, i], m)),
                     'approach_contribution_m': approach,
                     'speed_through_water_mps': (float(water_speed[i]) if np.isfinite(water_speed[i])
                                                 else None),
@@ -140,8 +143,9 @@ def fly_batch(runs: Sequence[Mapping], settings: SweepSettings, mission: Mission
 
     log = sim.run(duration_s, progress=progress)
     following = log.state != int(MissionState.DONE)
-    return BatchResult(run_rows(log, runs), log.t, np.where(following, log.cross_true, np.nan),
-                       log.wall_s, time.process_time() - cpu0)
+    rows = run_rows(log, runs, [sc.seed for sc in scenarios])
+    return BatchResult(rows, log.t, np.where(following, log.cross_true, np.nan), log.wall_s,
+                       time.process_time() - cpu0)
 
 
 def _fly_batch_job(job: tuple) -> BatchResult:

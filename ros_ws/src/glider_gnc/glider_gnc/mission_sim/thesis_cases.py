@@ -72,12 +72,23 @@ def sweep_runs(speeds: tuple[float, ...] = SWEEP_SPEEDS_MPS,
             for law in laws for v in speeds for d in directions]
 
 
+def current_seed(seed: int, speed_mps: float, direction_deg: float) -> int:
+    """The mission seed of a sweep run: seed * 10^6 + speed (mm/s) * 10^3 + direction (deg),
+    e.g. 1 200 090 for 0.2 m/s towards 90 deg with seed 1. Each current has noise of its own
+    (the sweep's runs are independent samples, and a run gives the same figures alone, in any
+    batch and in the node graph); LOS and ILOS of one current share it (the laws meet the same
+    noise)."""
+    return (int(seed) * 1_000_000 + int(round(float(speed_mps) * 1000.0)) * 1000
+            + int(round(float(direction_deg))) % 360)
+
+
 def case3(runs: list[Mapping], navigation: str = 'rnn', *, seed: int = 1,
           noise_scale: float = 1.0, mission: MissionParams | None = None,
           path: tuple[tuple[float, float], ...] = SWEEP_PATH, model_path: str = '',
           gains_preset: str = 'thesis',
           current_model: str = THESIS_CURRENT_MODEL) -> list[GliderScenario]:
-    """One glider per run of ``sweep_runs`` on the straight line of case 2."""
+    """One glider per run of ``sweep_runs`` on the straight line of case 2, each with the
+    seed ``current_seed(seed, ...)`` of its current."""
     m = mission or dr_mission()
     base = GliderScenario(start_ne_m=(0.0, 100.0), waypoints_ne_m=path, mission=m,
                           navigation=navigation, model_path=model_path,
@@ -85,7 +96,8 @@ def case3(runs: list[Mapping], navigation: str = 'rnn', *, seed: int = 1,
                           current_model=current_model)
     return [replace(base, los=LosParams(str(r['law']), LOOKAHEAD_M, KI),
                     current={'type': 'constant', 'speed_mps': float(r['speed_mps']),
-                             'direction_deg': float(r['direction_deg'])})
+                             'direction_deg': float(r['direction_deg'])},
+                    seed=current_seed(seed, r['speed_mps'], r['direction_deg']))
             for r in runs]
 
 

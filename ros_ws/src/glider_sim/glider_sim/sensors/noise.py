@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -59,6 +60,45 @@ class RandomWalk:
         value = [v + k * c * x for v, k, x in zip(self.value[0].tolist(), self.k.tolist(), xi)]
         self.value = np.array([value])
         return value
+
+
+class RowStreams:
+    """One generator per vehicle (the same object for vehicles that share a seed) behind the
+    generator calls of a sensor model of n vehicles.
+
+    The model draws (n, ...) arrays; here each generator makes the draw that a one-vehicle model
+    with that generator makes, (1, ...), and its rows get it. So each vehicle
+    sees exactly the noise of a model of its own with its seed (as in the node graph), whichever
+    other vehicles share the batch; vehicles with one seed see the same noise.
+    """
+
+    def __init__(self, rngs: Sequence[np.random.Generator]) -> None:
+        self.n = len(rngs)
+        rows: dict[int, tuple[np.random.Generator, list[int]]] = {}
+        for i, g in enumerate(rngs):
+            rows.setdefault(id(g), (g, []))[1].append(i)
+        # (generator, the row it draws into, the other rows that copy that row or None)
+        self._groups = [(g, r[0], np.array(r[1:]) if len(r) > 1 else None)
+                        for g, r in rows.values()]
+
+    def _draw(self, method: str, size) -> np.ndarray:
+        size = (size,) if isinstance(size, (int, np.integer)) else tuple(size)
+        if not size or size[0] != self.n:
+            raise ValueError(f'streams of {self.n} vehicles draw (n, ...) arrays, not {size}')
+        out = np.empty((self.n, math.prod(size[1:])))
+        for g, first, others in self._groups:
+            getattr(g, method)(out=out[first])
+            if others is not None:
+                out[others] = out[first]
+        return out.reshape(size)
+
+    def standard_normal(self, size) -> np.ndarray:
+        """Standard normal draws of shape ``size`` = (n, ...), row i from vehicle i's stream."""
+        return self._draw('standard_normal', size)
+
+    def random(self, size) -> np.ndarray:
+        """Uniform [0, 1) draws of shape ``size`` = (n, ...), row i from vehicle i's stream."""
+        return self._draw('random', size)
 
 
 def white_std(density, rate_hz: float):
