@@ -29,6 +29,7 @@ def test_killed_node_stops_the_run_naming_it(tmp_path):
     assert fig['end_s'] >= case.ACT_AT_S - 1.0                    # nothing before the kill lost
     assert fig['child_env']['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'   # behaviour 6 too
     assert fig['child_env']['ROS_DOMAIN_ID'] == str(domain) and not fig['child_env']['ROS_STATIC_PEERS']
+    assert fig['node_log_errors'] == []          # the others stop between callbacks
     assert row.passed
 
 
@@ -39,6 +40,7 @@ def test_ctrl_c_of_a_per_node_run_closes_the_bag(tmp_path):
     assert fig['exit_code'] == 130
     assert fig['closed_cleanly'] and fig['complete'] and not fig['gaps'], fig
     assert fig['end_s'] >= fig['sim_at_signal_s'] - 1.0
+    assert fig['node_log_errors'] == []          # no node fails in a callback while stopping
     assert row.passed
 
 

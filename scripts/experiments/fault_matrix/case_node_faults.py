@@ -66,6 +66,20 @@ def _finish(watch: Watcher, listener: ClockListener, acted_wall: float) -> dict[
     return {'exit_code': code, 'stop_wall_s': round(stop, 2), 'stderr_tail': watch.lines[-8:]}
 
 
+SHUTDOWN_ERRORS = ('Exception in', 'context is invalid', 'Traceback')
+
+
+def shutdown_errors(bag: Path) -> list[str]:
+    """Lines of the node logs (bag/logs/*.log) that report a failure: a node stopped by the
+    supervisor must finish its callback and close, not fail in it."""
+    out = []
+    for log in sorted((bag / 'logs').glob('*.log')):
+        for line in log.read_text(errors='replace').splitlines():
+            if any(m in line for m in SHUTDOWN_ERRORS):
+                out.append(f'{log.stem}: {line.strip()[:160]}')
+    return out
+
+
 def child_env(pid: int) -> dict[str, str]:
     """The ROS settings in a node process's environment (discovery range, domain, transport)."""
     try:
@@ -101,6 +115,7 @@ def kill_node(out: Path, domain_id: int, node: str, usv: bool) -> Row:
     fig.update(completeness(bag) if any(bag.glob('*.mcap')) else {'closed_cleanly': False})
     lost = max(0.0, sim_at_kill - fig.get('end_s', 0.0))
     fig['sim_lost_s'] = round(lost, 1)
+    fig['node_log_errors'] = shutdown_errors(bag)
     if node == 'recorder':
         ok = fig['exit_code'] == 1 and named and not fig.get('closed_cleanly') and fig.get('messages', 0) > 0
         expected = ('run stops naming the recorder, exit 1; the bag (not closed) reads back up to '
@@ -108,9 +123,12 @@ def kill_node(out: Path, domain_id: int, node: str, usv: bool) -> Row:
     else:
         ok = fig['exit_code'] == 1 and named and fig.get('closed_cleanly') and fig.get('complete')
         expected = 'run stops within seconds naming the node, exit 1, bag closed and complete'
+    ok = ok and not fig['node_log_errors']
+    expected += '; no node fails while stopping'
     observed = (f'exit {fig["exit_code"]} {fig["stop_wall_s"]} s after the kill; node named: {named}; '
                 f'bag closed: {fig.get("closed_cleanly")}, complete: {fig.get("complete")}, ends at '
-                f'{fig.get("end_s")} s (killed at {sim_at_kill:.1f} s)')
+                f'{fig.get("end_s")} s (killed at {sim_at_kill:.1f} s); node log errors: '
+                f'{len(fig["node_log_errors"])}')
     return Row(GROUP, f'kill {node}', expected, observed,
                f'{lost:.1f} s sim' if lost > 0.5 else '-', bool(ok), fig)
 
@@ -149,12 +167,16 @@ def signal_run(out: Path, domain_id: int, name: str, sig: int, per_node: bool,
         data_lost = f'{lost:.1f} s sim = {lost_wall:.1f} s wall at {rtf:.1f}x (after the last flush)'
     else:
         code = 130 if sig == signal.SIGINT else 143
-        ok = fig['exit_code'] == code and fig.get('closed_cleanly') and fig.get('complete')
-        expected = f'exit {code}, bag closed and complete up to the signal'
+        fig['node_log_errors'] = shutdown_errors(bag)
+        ok = (fig['exit_code'] == code and fig.get('closed_cleanly') and fig.get('complete')
+              and not fig['node_log_errors'])
+        expected = f'exit {code}, bag closed and complete up to the signal; no node fails while stopping'
         data_lost = '-' if lost <= 1.0 else f'{lost:.1f} s sim'
     observed = (f'exit {fig["exit_code"]} {fig["stop_wall_s"]} s after the signal; bag closed: '
                 f'{fig.get("closed_cleanly")}, complete: {fig.get("complete")}, ends at {fig.get("end_s")} s '
                 f'(signal at {sim_at:.1f} s)')
+    if 'node_log_errors' in fig:
+        observed += f'; node log errors: {len(fig["node_log_errors"])}'
     return Row(GROUP, name, expected, observed, data_lost, bool(ok), fig)
 
 

@@ -1,7 +1,7 @@
 """Behaviour 2, bad input at run time: a NaN, inf or out-of-range value on every subscribed
 lockstep topic, injected into the running mission graph.
 
-One 150 s mission (glider + USV, one process, recorded) with the fault injector replacing, two
+One 150 s mission (glider with its optional DVL + USV, one process, recorded) with the fault injector replacing, two
 to four seconds at a time, the messages of one topic after another (``FAULTS``). Each receiver
 of the topic must reject or clip the value and count it (a ``warn_input`` of its own in the
 window; the late original it refuses as a duplicate stamp does not count) and report the count
@@ -31,9 +31,10 @@ FAULTS = [
     (40, 2, 'glider_actuator_command', 'position[0]=nan', ['glider_plant']),
     (44, 2, 'glider_actuator_command', 'position[2]=5.0', ['glider_plant']),
     (48, 2, 'glider_truth_odom', 'pose.pose.position.z=nan',
-     ['imu_sensor', 'pressure_sensor', 'gps_sensor', 'acoustic_positioning']),
+     ['imu_sensor', 'pressure_sensor', 'gps_sensor', 'dvl_sensor', 'acoustic_positioning']),
     # acoustic_positioning reads only the glider's position from it: a bad attitude is no input
-    (52, 2, 'glider_truth_odom', ZERO_Q, ['imu_sensor', 'pressure_sensor', 'gps_sensor']),
+    (52, 2, 'glider_truth_odom', ZERO_Q, ['imu_sensor', 'pressure_sensor', 'gps_sensor',
+                                          'dvl_sensor']),
     (56, 2, 'glider_truth_accel', 'accel.linear.x=inf', ['imu_sensor']),
     (60, 2, 'glider_actuator_state', 'position[0]=nan', ['dead_reckoning', 'autopilot']),
     (64, 2, 'glider_imu', 'angular_velocity.z=nan', ['dead_reckoning', 'autopilot']),
@@ -58,6 +59,8 @@ FAULTS = [
     (132, 2, 'usv_target', ZERO_Q, ['cb_tracker']),
     (136, 2, 'usv_reference', 'position[0]=nan', ['usv_autopilot']),
     (140, 2, 'usv_reference', 'position[0]=1000.0', ['usv_autopilot']),
+    (144, 2, 'glider_autopilot_status', 'position[0]=nan', ['guidance']),
+    (146, 2, 'glider_truth_current', 'vector.x=nan', ['dvl_sensor']),
 ]
 DURATION_S = 150.0
 SETTLE_S = 1.5     # a receiver's step may read the last injected stamp up to this much later
@@ -82,7 +85,7 @@ def fault_name(fault: tuple) -> str:
 
 def run_faulted(tmp: Path, domain_id: int, record: bool = False) -> GraphRun:
     """The 150 s mission with every fault of FAULTS."""
-    cfg = mission({'duration_s': DURATION_S, 'seed': 3})
+    cfg = mission({'duration_s': DURATION_S, 'seed': 3, 'glider': {'dvl': True}})
     return run_graph(cfg, tmp, domain_id, faults=[spec_text(f) for f in FAULTS], record=record)
 
 
