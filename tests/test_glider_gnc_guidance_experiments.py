@@ -76,3 +76,17 @@ def test_current_sweep_quick(tmp_path):
         else:
             assert x['why_above_target'] and x['excess_over_target_m'] > 0.0
             assert f"| {x['excess_over_target_m']:.1f} | {x['why_above_target']} |" in table
+
+
+@pytest.mark.slow
+def test_a_sweep_run_flies_the_same_through_the_node_graph(tmp_path, ros_domain):
+    """--graph flies run 1 with its current's seed: the same trajectory as in the batch."""
+    graph = run('current_sweep', tmp_path / 'graph', '--navigation', 'slocum', '--graph',
+                '--runs', '1', '--domain-id', str(ros_domain))
+    batch = run('current_sweep', tmp_path / 'batch', '--navigation', 'slocum', '--workers', '1')
+    (g,) = graph['runs']
+    b = next(x for x in batch['runs'] if (x['law'], x['direction_deg']) == (g['law'], g['direction_deg']))
+    assert b['seed'] == 1_200_270
+    # the bag's 10 Hz truth and the batch's 1 Hz log: the same largest error, the means close
+    assert g['max_abs_cross_track_m'] == pytest.approx(b['max_abs_cross_track_m'], rel=1e-9)
+    assert g['mean_abs_cross_track_m'] == pytest.approx(b['mean_abs_cross_track_m'], abs=0.2)
