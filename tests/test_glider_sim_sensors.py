@@ -134,3 +134,15 @@ def test_each_vehicle_of_a_batch_sees_the_noise_of_a_model_of_its_own():
     assert not np.array_equal(s.specific_force[0], s.specific_force[1])   # inputs differ
     with pytest.raises(ValueError, match='streams of 3 vehicles'):
         streams(0).standard_normal((2, 3))
+
+
+def test_row_streams_buffer_normals_in_order_and_refuse_mixing():
+    gens = [np.random.default_rng(3), np.random.default_rng(4)]
+    rs = RowStreams(gens, block=5)                  # refills inside the draws below
+    got = np.concatenate([rs.standard_normal((2, k)) for k in (3, 1, 4, 2, 7)], axis=1)
+    for i, seed in enumerate((3, 4)):
+        np.testing.assert_array_equal(got[i], np.random.default_rng(seed).standard_normal(17))
+    with pytest.raises(RuntimeError, match='out of order'):
+        rs.random(2)
+    uniform = RowStreams([np.random.default_rng(5)] * 3).random((3, 2))
+    np.testing.assert_array_equal(uniform, np.tile(np.random.default_rng(5).random(2), (3, 1)))

@@ -66,39 +66,59 @@ class RowStreams:
     """One generator per vehicle (the same object for vehicles that share a seed) behind the
     generator calls of a sensor model of n vehicles.
 
-    The model draws (n, ...) arrays; here each generator makes the draw that a one-vehicle model
-    with that generator makes, (1, ...), and its rows get it. So each vehicle
-    sees exactly the noise of a model of its own with its seed (as in the node graph), whichever
-    other vehicles share the batch; vehicles with one seed see the same noise.
+    The model draws (n, ...) arrays; row i gets the numbers that a one-vehicle model with
+    vehicle i's generator would draw, so each vehicle sees exactly the noise of a model of its
+    own with its seed (as in the node graph), whichever other vehicles share the batch; vehicles
+    with one seed see the same noise. Normal draws come from a block of ``block`` numbers per
+    generator drawn ahead (a generator's normals are the same sequence however they are split
+    into calls), so a draw costs a slice instead of a call per generator; the generators must
+    not be used elsewhere, and a uniform draw after buffered normals is refused (it would come
+    out of order).
     """
 
-    def __init__(self, rngs: Sequence[np.random.Generator]) -> None:
+    def __init__(self, rngs: Sequence[np.random.Generator], block: int = 256) -> None:
         self.n = len(rngs)
+        self.block = int(block)
         rows: dict[int, tuple[np.random.Generator, list[int]]] = {}
         for i, g in enumerate(rngs):
             rows.setdefault(id(g), (g, []))[1].append(i)
-        # (generator, the row it draws into, the other rows that copy that row or None)
-        self._groups = [(g, r[0], np.array(r[1:]) if len(r) > 1 else None)
-                        for g, r in rows.values()]
+        self._groups = [(g, np.array(r)) for g, r in rows.values()]
+        self._buf = np.empty((self.n, 0))
+        self._pos = 0
 
-    def _draw(self, method: str, size) -> np.ndarray:
+    def _size(self, size) -> tuple[int, ...]:
         size = (size,) if isinstance(size, (int, np.integer)) else tuple(size)
         if not size or size[0] != self.n:
             raise ValueError(f'streams of {self.n} vehicles draw (n, ...) arrays, not {size}')
-        out = np.empty((self.n, math.prod(size[1:])))
-        for g, first, others in self._groups:
-            getattr(g, method)(out=out[first])
-            if others is not None:
-                out[others] = out[first]
-        return out.reshape(size)
+        return size
+
+    def _refill(self, need: int) -> None:
+        fresh = np.empty((self.n, max(self.block, need)))
+        for g, rows in self._groups:
+            fresh[rows] = g.standard_normal(fresh.shape[1])
+        self._buf = np.concatenate([self._buf[:, self._pos:], fresh], axis=1)
+        self._pos = 0
 
     def standard_normal(self, size) -> np.ndarray:
         """Standard normal draws of shape ``size`` = (n, ...), row i from vehicle i's stream."""
-        return self._draw('standard_normal', size)
+        size = self._size(size)
+        k = math.prod(size[1:])
+        if self._pos + k > self._buf.shape[1]:
+            self._refill(k)
+        out = self._buf[:, self._pos:self._pos + k].reshape(size).copy()
+        self._pos += k
+        return out
 
     def random(self, size) -> np.ndarray:
         """Uniform [0, 1) draws of shape ``size`` = (n, ...), row i from vehicle i's stream."""
-        return self._draw('random', size)
+        size = self._size(size)
+        if self._buf.shape[1]:
+            raise RuntimeError('RowStreams: a uniform draw after buffered normal draws would '
+                               'come out of the streams out of order')
+        out = np.empty((self.n, math.prod(size[1:])))
+        for g, rows in self._groups:
+            out[rows] = g.random(out.shape[1])
+        return out.reshape(size)
 
 
 def white_std(density, rate_hz: float):
