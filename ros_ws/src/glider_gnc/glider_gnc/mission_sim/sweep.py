@@ -18,6 +18,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from glider_msgs_py.progress import ProgressBar
+
 from ..control import AutopilotParams, default_autopilot_params
 from ..guidance.metrics import mean_abs
 from ..guidance.mission import MissionParams, MissionState
@@ -135,10 +137,13 @@ def fly_batch(runs: Sequence[Mapping], settings: SweepSettings, mission: Mission
     sim = MissionSimulator(scenarios, autopilot_params=autopilot_params(settings))
     step = max(duration_s / 10.0, 1.0)
     marks = [0.0]
+    bar = ProgressBar(duration_s)
 
     def progress(t, total):
+        # a line every 10 % per batch (the workers share the terminal): sim time, rtf, eta
         if verbose and t >= marks[0]:
-            print(f'  [{os.getpid()}] sim {t:7.0f} / {total:.0f} s', file=sys.stderr, flush=True)
+            print(f'  [{os.getpid()}, {len(runs)} runs] {bar.text(t)}', file=sys.stderr,
+                  flush=True)
             marks[0] += step
 
     log = sim.run(duration_s, progress=progress)
