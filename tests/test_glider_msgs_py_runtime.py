@@ -116,3 +116,25 @@ def test_hung_node_stalls_the_run_with_node_and_topic_named(tmp_path, ros_domain
     assert 'stalled at t=3.000 s' in result.error
     assert '/glider/imu from node imu_sensor' in result.error
     assert (bag / 'metadata.yaml').is_file()
+
+
+def test_a_child_that_ignores_sigint_is_escalated_and_named(capsys):
+    import subprocess
+    import sys
+
+    from glider_msgs_py.supervisor import _stop_children
+    stubborn = ('import signal, sys, time; signal.signal(signal.SIGINT, signal.SIG_IGN); '
+                'signal.signal(signal.SIGTERM, signal.SIG_IGN); print("ready", flush=True); '
+                'time.sleep(60)')
+    polite = 'import time; print("ready", flush=True); time.sleep(60)'
+    children = {name: subprocess.Popen([sys.executable, '-c', code], stdout=subprocess.PIPE,
+                                       text=True)
+                for name, code in (('stubborn_node', stubborn), ('polite_node', polite))}
+    for child in children.values():
+        assert child.stdout.readline().strip() == 'ready'   # handlers installed
+    _stop_children(children, timeout_s=0.5)
+    err = capsys.readouterr().err
+    assert children['stubborn_node'].returncode == -9
+    assert children['polite_node'].returncode != 0              # KeyboardInterrupt on SIGINT
+    assert 'node stubborn_node' in err and 'SIGTERM' in err and 'SIGKILL' in err
+    assert 'polite_node' not in err

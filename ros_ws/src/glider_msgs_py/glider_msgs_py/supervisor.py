@@ -167,13 +167,17 @@ def _stop_children(children: dict[str, subprocess.Popen], timeout_s: float = 10.
         if child.poll() is None:
             child.send_signal(signal.SIGINT)
     deadline = time.monotonic() + timeout_s
-    for child in children.values():
+    for name, child in children.items():
         try:
             child.wait(timeout=max(0.1, deadline - time.monotonic()))
         except subprocess.TimeoutExpired:
+            print(f'supervisor: node {name} (pid {child.pid}) still running {timeout_s:g} s after '
+                  'SIGINT: SIGTERM', file=sys.stderr, flush=True)
             child.terminate()
             try:
                 child.wait(timeout=3.0)
             except subprocess.TimeoutExpired:
+                print(f'supervisor: node {name} (pid {child.pid}) still running: SIGKILL',
+                      file=sys.stderr, flush=True)
                 child.kill()
                 child.wait()
