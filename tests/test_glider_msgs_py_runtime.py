@@ -5,6 +5,8 @@
 - a node that dies or hangs mid-run stops the run with an error naming it, and the bag is
   still closed cleanly.
 """
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +14,7 @@ import pytest
 import yaml
 
 from bag_read import rosbags_messages as _read_rosbags
-from glider_msgs_py.supervisor import run_node_set
+from glider_msgs_py.supervisor import _stop_children, run_node_set
 
 TOYS = ['glider_plant=lockstep_toys:Plant', 'imu_sensor=lockstep_toys:Sensor',
         'autopilot=lockstep_toys:Controller', 'recorder']
@@ -119,10 +121,6 @@ def test_hung_node_stalls_the_run_with_node_and_topic_named(tmp_path, ros_domain
 
 
 def test_a_child_that_ignores_sigint_is_escalated_and_named(capsys):
-    import subprocess
-    import sys
-
-    from glider_msgs_py.supervisor import _stop_children
     stubborn = ('import signal, sys, time; signal.signal(signal.SIGINT, signal.SIG_IGN); '
                 'signal.signal(signal.SIGTERM, signal.SIG_IGN); print("ready", flush=True); '
                 'time.sleep(60)')

@@ -42,6 +42,13 @@ def through_quaternion(euler: np.ndarray) -> np.ndarray:
                      for row in euler.tolist()]).reshape(-1, 3)
 
 
+def seed_streams(seeds: Sequence[int], node: str) -> RowStreams:
+    """The streams of sensor node ``node`` for gliders with ``seeds``: ``node_rng(seed, node)``
+    per glider, one generator for gliders that share a seed."""
+    gens = {s: node_rng(s, node) for s in dict.fromkeys(seeds)}
+    return RowStreams([gens[s] for s in seeds])
+
+
 @dataclass
 class Measurements:
     """What the navigation and the autopilot read at one tick (N gliders, NED/FRD).
@@ -77,17 +84,14 @@ class SensorSuite:
             scales.setdefault(float(s.noise_scale), []).append(i)
         for scale, idx in scales.items():
             m = len(idx)
-
-            def streams(node: str) -> RowStreams:
-                by_seed: dict[int, np.random.Generator] = {}
-                return RowStreams([by_seed.setdefault(scenarios[i].seed,
-                                                      node_rng(scenarios[i].seed, node))
-                                   for i in idx])
+            seeds = [scenarios[i].seed for i in idx]
             self.groups.append((
                 np.array(idx),
-                Imu(m, schedule.imu_hz, ImuParams().scaled(scale), streams(topics.IMU)),
-                PressureSensor(m, PressureParams().scaled(scale), streams(topics.PRESSURE)),
-                Gps(m, schedule.gps_hz, GpsParams().scaled(scale), streams(topics.GPS))))
+                Imu(m, schedule.imu_hz, ImuParams().scaled(scale), seed_streams(seeds, topics.IMU)),
+                PressureSensor(m, PressureParams().scaled(scale),
+                               seed_streams(seeds, topics.PRESSURE)),
+                Gps(m, schedule.gps_hz, GpsParams().scaled(scale),
+                    seed_streams(seeds, topics.GPS))))
         datums: dict[Datum, list[int]] = {}
         for i, s in enumerate(scenarios):
             datums.setdefault(Datum(*s.datum_deg), []).append(i)
